@@ -1,0 +1,209 @@
+//! \file bench_drop.cc
+//! \brief vdwdrop-bench: times the neighbour search, density summation and full integrator steps
+//! on an equilibrium-like lattice disc and prints one JSON line.
+#include "vdwdrop/BuildInfo.h"
+#include "vdwdrop/CellList.h"
+#include "vdwdrop/Integrator.h"
+#include "vdwdrop/Kernel.h"
+#include "vdwdrop/Threads.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+using namespace vdwdrop;
+
+namespace {
+
+struct Options {
+    Index particles = 2500;
+    int threads = 0; // 0: the OpenMP default
+    Index steps = 200;
+    int repetitions = 20;
+    std::string kernel = "hyperbolic";
+};
+
+[[noreturn]] void usage(int code)
+{
+    std::printf(
+        "usage: vdwdrop-bench [--particles N] [--threads N] [--steps K] [--repetitions R] [--kernel NAME]\n"
+        "Times neighbour build, density summation (h and H), a bare distance+dW/dr sweep and K full\n"
+        "integrator steps of an N-particle lattice disc at the liquid density; prints one JSON line.\n");
+    std::exit(code);
+}
+
+long parse_long(const char* flag, const char* value, long min)
+{
+    char* end = nullptr;
+    const long v = std::strtol(value, &end, 10);
+    if (!end || *end || v < min) {
+        std::fprintf(stderr, "vdwdrop-bench: %s needs an integer >= %ld, got '%s'\n", flag, min, value);
+        std::exit(2);
+    }
+    return v;
+}
+
+Options parse(int argc, char** argv)
+{
+    Options o;
+    for (int a = 1; a < argc; ++a) {
+        const std::string f = argv[a];
+        if (f == "-h" || f == "--help") usage(0);
+        if (a + 1 >= argc) {
+            std::fprintf(stderr, "vdwdrop-bench: %s needs a value\n", f.c_str());
+            std::exit(2);
+        }
+        const char* v = argv[++a];
+        if (f == "--particles") o.particles = parse_long("--particles", v, 1);
+        else if (f == "--threads") o.threads = int(parse_long("--threads", v, 1));
+        else if (f == "--steps") o.steps = parse_long("--steps", v, 0);
+        else if (f == "--repetitions") o.repetitions = int(parse_long("--repetitions", v, 1));
+        else if (f == "--kernel") o.kernel = v;
+        else {
+            std::fprintf(stderr, "vdwdrop-bench: unknown option %s\n", f.c_str());
+            usage(2);
+        }
+    }
+    return o;
+}
+
+//! The N lattice points nearest the origin, spacing set by the vdW liquid density at T = 0.2.
+Drop lattice_disc(Index n, Real density)
+{
+    const Real d = std::sqrt(1.0 / density);
+    const Index side = static_cast<Index>(std::ceil(std::sqrt(double(n) / 3.14159265358979) * 2 + 4));
+    std::vector<std::pair<Real, Vec2>> pts;
+    for (Index a = -side; a <= side; ++a)
+        for (Index b = -side; b <= side; ++b) {
+            const Vec2 p((static_cast<Real>(a) + 0.5) * d, (static_cast<Real>(b) + 0.5) * d);
+            pts.emplace_back(p.squaredNorm(), p);
+        }
+    std::stable_sort(pts.begin(), pts.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+    RowMatrixX2 x(n, 2);
+    for (Index i = 0; i < n; ++i) x.row(i) = pts[static_cast<std::size_t>(i)].second.transpose();
+    return Drop(x, RowMatrixX2::Zero(n, 2), VectorX::Constant(n, 0.2), VectorX::Ones(n), VectorX::Constant(n, density));
+}
+
+double best_of(int reps, const std::function<void()>& f)
+{
+    double best = 1e300;
+    for (int r = 0; r < reps; ++r) {
+        const double t0 = omp_get_wtime();
+        f();
+        best = std::min(best, omp_get_wtime() - t0);
+    }
+    return best;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    const Options o = parse(argc, argv);
+    try {
+        if (o.threads > 0) set_num_threads(o.threads);
+        const Parameters p;
+        const Kernel ks(o.kernel, p.h), kl(o.kernel, p.H);
+        Drop drop = lattice_disc(o.particles, 1.894427);
+        const RowMatrixX2& x = drop.positions();
+        const Index n = drop.size();
+        CellList cells(ks.support(), kl.support());
+
+        // Neighbour build: cell list plus one counting traversal per radius.
+        Index short_pairs = 0, long_pairs = 0;
+        const double t_build = best_of(o.repetitions, [&] {
+            cells.build(x);
+            Index s = 0, l = 0;
+#pragma omp parallel for schedule(static) reduction(+ : s, l)
+            for (Index i = 0; i < n; ++i) {
+                cells.for_each_neighbour(x, i, kl.support(), [&](Index, Real, Real, Real r2) {
+                    ++l;
+                    if (r2 < ks.support() * ks.support()) ++s;
+                });
+            }
+            short_pairs = s;
+            long_pairs = l;
+        });
+
+        // Density summation over each radius (rho_i = m W(0) + sum_j m_j W_ij).
+        VectorX rho(n);
+        auto summation = [&](const Kernel& k) {
+            return best_of(o.repetitions, [&] {
+#pragma omp parallel for schedule(static)
+                for (Index i = 0; i < n; ++i) {
+                    Real s = k.w(0);
+                    cells.for_each_neighbour(x, i, k.support(), [&](Index, Real, Real, Real r2) { s += k.w(std::sqrt(r2)); });
+                    rho[i] = s;
+                }
+            });
+        };
+        const double t_sum_short = summation(ks);
+        const double t_sum_long = summation(kl);
+
+        // Bare sweep: distances and kernel derivatives only, summed (the floor of any implementation).
+        Real sink = 0;
+        auto bare = [&](const Kernel& k) {
+            return best_of(o.repetitions, [&] {
+                Real total = 0;
+#pragma omp parallel for schedule(static) reduction(+ : total)
+                for (Index i = 0; i < n; ++i) {
+                    Real s = 0;
+                    cells.for_each_neighbour(x, i, k.support(), [&](Index, Real, Real, Real r2) { s += k.dwdr(std::sqrt(r2)); });
+                    total += s;
+                }
+                sink += total;
+            });
+        };
+        const double t_bare_short = bare(ks);
+        const double t_bare_long = bare(kl);
+
+        // Full integrator steps of the standard case.
+        Parameters sp;
+        sp.kernel = o.kernel;
+        Integrator integ(drop, sp);
+        integ.run(1); // first evaluation and allocations outside the timing
+        integ.reset_phase_times();
+        const double t0 = omp_get_wtime();
+        integ.run(o.steps);
+        const double t_steps = omp_get_wtime() - t0;
+        const PhaseTimes& ph = integ.phase_times();
+        const double per_step = o.steps > 0 ? t_steps / double(o.steps) : 0;
+        const double floor_step = t_bare_short + t_bare_long;
+        const BuildInfo b = build_info();
+
+        std::printf("{\"particles\": %lld, \"threads\": %d, \"repetitions\": %d, \"steps\": %lld, \"kernel\": \"%s\", "
+                    "\"short_pairs\": %lld, \"long_pairs\": %lld, "
+                    "\"seconds_neighbour_build\": %.6g, \"seconds_density_short\": %.6g, \"seconds_density_long\": %.6g, "
+                    "\"pairs_per_second_density_short\": %.6g, \"pairs_per_second_density_long\": %.6g, "
+                    "\"seconds_bare_short\": %.6g, \"seconds_bare_long\": %.6g, "
+                    "\"seconds_steps\": %.6g, \"seconds_per_step\": %.6g, \"particle_steps_per_second\": %.6g, "
+                    "\"pairs_per_second_short\": %.6g, \"pairs_per_second_long\": %.6g, "
+                    "\"step_over_bare_floor\": %.4g, "
+                    "\"phase_share\": {\"neighbours\": %.4f, \"pairs_and_cohesive\": %.4f, \"density\": %.4f, \"force\": %.4f, \"integration\": %.4f}, \"list_rebuilds\": %lld, "
+                    "\"version\": \"%s\", \"compiler\": \"%s\", \"flags\": \"%s\", \"checksum\": %.6g}\n",
+                    (long long)n, get_num_threads(), o.repetitions, (long long)o.steps, o.kernel.c_str(),
+                    (long long)short_pairs, (long long)long_pairs, t_build, t_sum_short, t_sum_long,
+                    double(short_pairs) / t_sum_short, double(long_pairs) / t_sum_long, t_bare_short, t_bare_long,
+                    t_steps, per_step, per_step > 0 ? double(n) / per_step : 0.0,
+                    per_step > 0 ? double(integ.short_pairs()) / per_step : 0.0,
+                    per_step > 0 ? double(integ.long_pairs()) / per_step : 0.0,
+                    floor_step > 0 ? per_step / floor_step : 0.0,
+                    t_steps > 0 ? ph.neighbours / t_steps : 0.0, t_steps > 0 ? ph.pairs / t_steps : 0.0,
+                    t_steps > 0 ? ph.density / t_steps : 0.0, t_steps > 0 ? ph.force / t_steps : 0.0,
+                    t_steps > 0 ? ph.integration / t_steps : 0.0, (long long)integ.list_rebuilds(), b.version.c_str(), b.compiler.c_str(),
+                    b.flags.c_str(), sink + rho.sum());
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "vdwdrop-bench: %s\n", e.what());
+        return 2;
+    }
+    return 0;
+}

@@ -1,0 +1,203 @@
+//! \file export_Integrator.cc
+//! \brief Python binding of vdwdrop::Integrator and NumericalError.
+#include "exports.h"
+
+#include "arrays.h"
+#include "vdwdrop/Integrator.h"
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace vdwdrop::detail {
+
+namespace {
+py::array_t<double> matrices(const std::vector<Mat2>& mats)
+{
+    py::array_t<double> out({static_cast<py::ssize_t>(mats.size()), py::ssize_t(2), py::ssize_t(2)});
+    auto v = out.mutable_unchecked<3>();
+    for (std::size_t i = 0; i < mats.size(); ++i)
+        for (int a = 0; a < 2; ++a)
+            for (int b = 0; b < 2; ++b) v(static_cast<py::ssize_t>(i), a, b) = mats[i](a, b);
+    return out;
+}
+
+py::dict parameters_dict(const Parameters& p)
+{
+    py::dict d;
+    d["dt"] = p.dt;
+    d["kernel"] = p.kernel;
+    d["h"] = p.h;
+    d["H"] = p.H;
+    d["alpha"] = p.alpha;
+    d["beta"] = p.beta;
+    d["k"] = p.k;
+    d["xi"] = p.xi;
+    d["kappa"] = p.kappa;
+    d["eta"] = p.eta;
+    d["zeta"] = p.zeta;
+    d["kgc"] = p.kgc;
+    d["shepard_every"] = p.shepard_every;
+    d["thermostat"] = p.thermostat_on ? py::object(py::float_(p.thermostat)) : py::object(py::none());
+    d["damping"] = p.damping;
+    d["scheme"] = p.scheme;
+    d["heat_regulariser"] = p.heat_regulariser;
+    return d;
+}
+} // namespace
+
+void export_Integrator(py::module_& m)
+{
+    PYBIND11_CONSTINIT static py::gil_safe_call_once_and_store<py::object> numerical_error;
+    numerical_error.call_once_and_store_result([&]() {
+        return py::object(py::exception<NumericalError>(m, "NumericalError", PyExc_RuntimeError));
+    });
+    m.attr("NumericalError").attr("__doc__") =
+        "A run failed numerically (NaN, density >= 1/beta, negative temperature). Attributes step, "
+        "particle, quantity, value; the drop is left at the last good step.";
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const NumericalError& e) {
+            py::object type = numerical_error.get_stored();
+            py::object inst = type(e.what());
+            inst.attr("step") = e.step;
+            inst.attr("particle") = e.particle;
+            inst.attr("quantity") = e.quantity;
+            inst.attr("value") = e.value;
+            PyErr_SetObject(type.ptr(), inst.ptr());
+        }
+    });
+
+    py::class_<Integrator>(m, "Integrator", R"pbdoc(
+Advances a Drop with the modified SPH van der Waals model (physics.md sections 3-6).
+
+Parameters (reduced units; defaults are the paper's case)
+----------
+drop : Drop
+dt : float > 0, time step (0.005)
+kernel : "hyperbolic" | "cubic" | "wendland_c2"
+h : float > 0, short smoothing length (1.35, support 2h)
+H : float >= h, cohesive smoothing length (2.7, support 2H)
+alpha, beta : vdW attraction ā >= 0 and excluded volume b̄ > 0 (2, 0.5)
+k, xi : Boltzmann constant per mass and degrees of freedom (1, 2)
+kappa, eta, zeta : heat conductivity, shear and bulk viscosity (5, 1, 0.1), >= 0
+kgc : kernel gradient correction on the short-range terms (True)
+shepard_every : Shepard density filter period in steps, 0 = off (20)
+thermostat : None or a temperature > 0 held after every step (equilibration)
+damping : velocity damping rate >= 0, u ← u exp(−damping dt) each step (equilibration)
+scheme : "leapfrog" (kick-drift-kick) or "predictor_corrector" (Heun, two evaluations a step)
+heat_regulariser : ε in the heat-conduction denominator r² + ε h² (0.01)
+)pbdoc")
+        .def(py::init([](Drop& drop, Real dt, const std::string& kernel, Real h, Real H, Real alpha, Real beta,
+                         Real k, Real xi, Real kappa, Real eta, Real zeta, bool kgc, int shepard_every,
+                         std::optional<Real> thermostat, Real damping, const std::string& scheme,
+                         Real heat_regulariser) {
+                 Parameters p;
+                 p.dt = dt;
+                 p.kernel = kernel;
+                 p.h = h;
+                 p.H = H;
+                 p.alpha = alpha;
+                 p.beta = beta;
+                 p.k = k;
+                 p.xi = xi;
+                 p.kappa = kappa;
+                 p.eta = eta;
+                 p.zeta = zeta;
+                 p.kgc = kgc;
+                 p.shepard_every = shepard_every;
+                 p.thermostat_on = thermostat.has_value();
+                 if (thermostat) p.thermostat = *thermostat;
+                 p.damping = damping;
+                 p.scheme = scheme;
+                 p.heat_regulariser = heat_regulariser;
+                 return new Integrator(drop, p);
+             }),
+             "drop"_a, py::kw_only(), "dt"_a = 0.005, "kernel"_a = "hyperbolic", "h"_a = 1.35, "H"_a = 2.7,
+             "alpha"_a = 2.0, "beta"_a = 0.5, "k"_a = 1.0, "xi"_a = 2.0, "kappa"_a = 5.0, "eta"_a = 1.0,
+             "zeta"_a = 0.1, "kgc"_a = true, "shepard_every"_a = 20, "thermostat"_a = py::none(),
+             "damping"_a = 0.0, "scheme"_a = "leapfrog", "heat_regulariser"_a = 0.01, py::keep_alive<1, 2>())
+        .def("run", &Integrator::run, "steps"_a, py::call_guard<py::gil_scoped_release>(), R"pbdoc(
+Advance ``steps`` steps (releases the GIL). On a numerical failure raises NumericalError naming
+the step, the particle and the quantity; the drop is left at the last good step.
+)pbdoc")
+        .def_property_readonly("drop", &Integrator::drop, py::return_value_policy::reference_internal)
+        .def_property_readonly("time", &Integrator::time, "Simulated time.")
+        .def_property_readonly("step_count", &Integrator::step_count, "Steps taken.")
+        .def_property_readonly("dt", [](const Integrator& i) { return i.parameters().dt; })
+        .def_property_readonly("parameters", [](const Integrator& i) { return parameters_dict(i.parameters()); },
+                               "Every model parameter, as a dict of the constructor's keyword names.")
+        .def_property_readonly("kernel", &Integrator::kernel, py::return_value_policy::copy)
+        .def_property_readonly("cohesive_kernel", &Integrator::cohesive_kernel, py::return_value_policy::copy)
+        .def_property(
+            "thermostat",
+            [](const Integrator& i) -> std::optional<Real> {
+                return i.parameters().thermostat_on ? std::optional<Real>(i.parameters().thermostat) : std::nullopt;
+            },
+            [](Integrator& i, std::optional<Real> t) { i.set_thermostat(t.has_value(), t.value_or(0.0)); },
+            "None, or the temperature held after every step.")
+        .def_property(
+            "damping", [](const Integrator& i) { return i.parameters().damping; }, &Integrator::set_damping,
+            "Velocity damping rate.")
+        .def("set_clock", &Integrator::set_clock, "time"_a, "step"_a, "Set the time and step count (restarts).")
+        .def(
+            "energy",
+            [](const Integrator& i) {
+                const Energy e = i.energy();
+                py::dict d;
+                d["kinetic"] = e.kinetic;
+                d["thermal"] = e.thermal;
+                d["cohesive"] = e.cohesive;
+                d["total"] = e.total;
+                return d;
+            },
+            R"pbdoc(Energy budget: kinetic Σ m|u|²/2, thermal Σ m ε, cohesive −ā Σ m ρᴴ, and their total.)pbdoc")
+        .def("momentum", &Integrator::momentum, "Total linear momentum Σ m u, shape (2,).")
+        .def("angular_momentum", &Integrator::angular_momentum, "Σ m (x u_y − y u_x) about the origin.")
+        .def("cohesive_density", &Integrator::cohesive_density, "ρᴴ_i = Σ_j m_j Wᴴ_ij (self included), (N,).")
+        .def("pressure", &Integrator::pressure, "Full vdW pressure ρkT/(1 − b̄ρ) − āρ², (N,).")
+        .def("velocity_gradient", [](Integrator& i) { return matrices(i.velocity_gradient()); },
+             "Corrected velocity gradients (∇u)_i[k, l] = ∂u_k/∂x_l, (N, 2, 2).")
+        .def("correction_matrices", [](Integrator& i) { return matrices(i.correction_matrices()); },
+             "Kernel gradient correction matrices L_i (identity where blended out), (N, 2, 2).")
+        .def(
+            "derivatives",
+            [](Integrator& i) {
+                const Derivatives& d = i.derivatives();
+                return py::make_tuple(RowMatrixX2(d.acceleration), VectorX(d.density_rate), VectorX(d.temperature_rate));
+            },
+            "(du/dt, drho/dt, dT/dt) at the current state (copies).")
+        .def(
+            "set_derivatives",
+            [](Integrator& i, py::object acc, py::object drho, py::object dT) {
+                const Index n = i.drop().size();
+                Derivatives d;
+                d.acceleration = to_rows2(acc, "acceleration", n);
+                d.density_rate = to_vector(drho, "density_rate", n);
+                d.temperature_rate = to_vector(dT, "temperature_rate", n);
+                i.set_derivatives(d);
+            },
+            "acceleration"_a, "density_rate"_a, "temperature_rate"_a,
+            "Install derivatives as current for the present state (checkpoint restore).")
+        .def_property_readonly("derivatives_current", &Integrator::derivatives_current)
+        .def_property_readonly("short_pairs", &Integrator::short_pairs)
+        .def_property_readonly("long_pairs", &Integrator::long_pairs)
+        .def("phase_times", [](const Integrator& i) {
+            const PhaseTimes& t = i.phase_times();
+            py::dict d;
+            d["neighbours"] = t.neighbours;
+            d["density"] = t.density;
+            d["force"] = t.force;
+            d["pairs"] = t.pairs;
+            d["integration"] = t.integration;
+            return d;
+        }, "Wall seconds spent in each phase.");
+}
+
+} // namespace vdwdrop::detail

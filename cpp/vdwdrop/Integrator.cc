@@ -1,0 +1,655 @@
+//! \file Integrator.cc
+#include "vdwdrop/Integrator.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+namespace vdwdrop {
+
+namespace {
+Parameters validated(Parameters p)
+{
+    p.validate();
+    return p;
+}
+
+// Kernel gradient correction is blended out where the smaller eigenvalue of A_i (1 in the bulk)
+// says the support is too one-sided to invert safely: full correction above kgc_full, none below
+// kgc_none, linear in between (physics.md section 4).
+constexpr Real kgc_none = 0.5;
+constexpr Real kgc_full = 0.75;
+
+Mat2 correction_from(const Mat2& A)
+{
+    const Real a = A(0, 0), d = A(1, 1), b = 0.5 * (A(0, 1) + A(1, 0));
+    const Real mean = 0.5 * (a + d);
+    const Real half_gap = std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+    const Real lambda_min = mean - half_gap;
+    const Real w = std::clamp((lambda_min - kgc_none) / (kgc_full - kgc_none), Real(0), Real(1));
+    if (w == 0) return Mat2::Identity();
+    const Real det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+    Mat2 inv;
+    inv << A(1, 1) / det, -A(0, 1) / det, -A(1, 0) / det, A(0, 0) / det;
+    if (w == 1) return inv;
+    return w * inv + (1 - w) * Mat2::Identity();
+}
+
+std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t bytes)
+{
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) {
+        h ^= p[i];
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
+struct Clock {
+    double start = omp_get_wtime();
+    double lap()
+    {
+        const double t = omp_get_wtime();
+        const double d = t - start;
+        start = t;
+        return d;
+    }
+};
+} // namespace
+
+Integrator::Integrator(Drop& drop, Parameters params)
+    : m_drop(drop), m_p(validated(std::move(params))), m_kernel(m_p.kernel, m_p.h),
+      m_kernel_long(m_p.kernel, m_p.H), m_inv_b(1.0 / m_p.beta),
+      m_cells(0.5 * (2 * m_p.H + m_p.skin), 2 * m_p.H + m_p.skin)
+{
+    if (drop.size() == 0) throw std::invalid_argument("drop: an Integrator needs at least one particle");
+    drop.validate();
+    drop.set_heat_capacity(m_p.heat_capacity());
+    const Index n = drop.size();
+    m_d.acceleration = RowMatrixX2::Zero(n, 2);
+    m_d.density_rate = VectorX::Zero(n);
+    m_d.temperature_rate = VectorX::Zero(n);
+    m_L.assign(static_cast<std::size_t>(n), Mat2::Identity());
+    m_gradu.assign(static_cast<std::size_t>(n), Mat2::Zero());
+    m_P.assign(static_cast<std::size_t>(n), Mat2::Zero());
+
+    m_acoh = RowMatrixX2::Zero(n, 2);
+    if (drop.density_unset()) {
+        // Summation density rho_i = sum_j m_j W_ij (self included).
+        update_verlet_list();
+        pair_pass();
+        const auto& m = drop.mass();
+        const Real w0 = m_kernel.w(0);
+        for (Index i = 0; i < n; ++i) {
+            Real s = m[i] * w0;
+            for (Index p = m_nb_start[static_cast<std::size_t>(i)]; p < m_nb_start[static_cast<std::size_t>(i) + 1]; ++p)
+                s += m[m_nb_j[static_cast<std::size_t>(p)]] * m_nb_w[static_cast<std::size_t>(p)];
+            drop.density()[i] = s;
+        }
+    }
+    for (Index i = 0; i < n; ++i) {
+        if (drop.density()[i] >= m_inv_b) {
+            std::ostringstream msg;
+            msg << "density: particle " << i << " has " << drop.density()[i] << " >= 1/beta = " << m_inv_b
+                << "; the van der Waals pressure needs density < 1/beta";
+            throw std::invalid_argument(msg.str());
+        }
+    }
+}
+
+void Integrator::set_thermostat(bool on, Real temperature)
+{
+    Parameters p = m_p;
+    p.thermostat_on = on;
+    if (on) p.thermostat = temperature;
+    p.validate();
+    m_p = p;
+}
+
+void Integrator::set_damping(Real rate)
+{
+    Parameters p = m_p;
+    p.damping = rate;
+    p.validate();
+    m_p = p;
+}
+
+void Integrator::set_clock(Real time, Index step)
+{
+    if (step < 0 || !std::isfinite(time)) throw std::invalid_argument("clock: step must be >= 0 and time finite");
+    m_time = time;
+    m_step = step;
+}
+
+bool Integrator::shepard_due() const noexcept
+{
+    return m_p.shepard_every > 0 && (m_step + 1) % m_p.shepard_every == 0;
+}
+
+std::uint64_t Integrator::state_hash() const
+{
+    std::uint64_t h = 1469598103934665603ULL;
+    const Index n = m_drop.size();
+    h = fnv1a(h, m_drop.positions().data(), sizeof(Real) * static_cast<std::size_t>(2 * n));
+    h = fnv1a(h, m_drop.velocities().data(), sizeof(Real) * static_cast<std::size_t>(2 * n));
+    h = fnv1a(h, m_drop.density().data(), sizeof(Real) * static_cast<std::size_t>(n));
+    h = fnv1a(h, m_drop.temperature().data(), sizeof(Real) * static_cast<std::size_t>(n));
+    h = fnv1a(h, m_drop.mass().data(), sizeof(Real) * static_cast<std::size_t>(n));
+    return h;
+}
+
+bool Integrator::derivatives_current() const { return m_have_d && m_d_hash == state_hash(); }
+
+void Integrator::set_derivatives(const Derivatives& d)
+{
+    const Index n = m_drop.size();
+    if (d.acceleration.rows() != n || d.density_rate.size() != n || d.temperature_rate.size() != n)
+        throw std::invalid_argument("derivatives: arrays must have one row per particle");
+    m_d = d;
+    m_have_d = true;
+    m_d_hash = state_hash();
+}
+
+const Derivatives& Integrator::derivatives()
+{
+    if (!derivatives_current()) {
+        check_state("before evaluating derivatives");
+        evaluate(false);
+        m_d_hash = state_hash();
+    }
+    return m_d;
+}
+
+const std::vector<Mat2>& Integrator::velocity_gradient()
+{
+    derivatives();
+    return m_gradu;
+}
+
+const std::vector<Mat2>& Integrator::correction_matrices()
+{
+    derivatives();
+    return m_L;
+}
+
+void Integrator::update_verlet_list()
+{
+    const RowMatrixX2& x = m_drop.positions();
+    const Index n = m_drop.size();
+    if (m_vl_valid) {
+        // Rebuild once some particle has moved more than skin/2: until then every pair closer
+        // than 2H is in the list.
+        const Real limit = 0.25 * m_p.skin * m_p.skin;
+        bool stale = false;
+        for (Index i = 0; i < n && !stale; ++i) stale = (x.row(i) - m_vl_x.row(i)).squaredNorm() > limit;
+        if (!stale) return;
+    }
+    const Real radius = 2 * m_p.H + m_p.skin;
+    const Real rs = 2 * m_p.h + m_p.skin;
+    m_cells.build(x);
+    m_vl_start.assign(static_cast<std::size_t>(n) + 1, 0);
+    m_nb_start.assign(static_cast<std::size_t>(n) + 1, 0);
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        Index c = 0, cs = 0;
+        m_cells.for_each_neighbour(x, i, radius, [&](Index, Real, Real, Real r2) {
+            ++c;
+            cs += r2 < rs * rs;
+        });
+        m_vl_start[static_cast<std::size_t>(i) + 1] = c;
+        m_nb_start[static_cast<std::size_t>(i) + 1] = cs;
+    }
+    for (Index i = 0; i < n; ++i) {
+        m_vl_start[static_cast<std::size_t>(i) + 1] += m_vl_start[static_cast<std::size_t>(i)];
+        m_nb_start[static_cast<std::size_t>(i) + 1] += m_nb_start[static_cast<std::size_t>(i)];
+    }
+    m_vl_j.resize(static_cast<std::size_t>(m_vl_start.back()));
+    const std::size_t total = static_cast<std::size_t>(m_nb_start.back());
+    m_nb_j.resize(total);
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        const auto first = static_cast<std::ptrdiff_t>(m_vl_start[static_cast<std::size_t>(i)]);
+        const auto first_s = static_cast<std::ptrdiff_t>(m_nb_start[static_cast<std::size_t>(i)]);
+        std::size_t p = static_cast<std::size_t>(first), ps = static_cast<std::size_t>(first_s);
+        m_cells.for_each_neighbour(x, i, radius, [&](Index j, Real, Real, Real r2) {
+            m_vl_j[p++] = static_cast<std::int32_t>(j);
+            if (r2 < rs * rs) m_nb_j[ps++] = static_cast<std::int32_t>(j);
+        });
+        // Canonical order (increasing j): sums do not depend on the cell layout or rebuild time.
+        std::sort(m_vl_j.begin() + first, m_vl_j.begin() + static_cast<std::ptrdiff_t>(p));
+        std::sort(m_nb_j.begin() + first_s, m_nb_j.begin() + static_cast<std::ptrdiff_t>(ps));
+    }
+    m_nb_dx.resize(total);
+    m_nb_dy.resize(total);
+    m_nb_w.resize(total);
+    m_nb_gx.resize(total);
+    m_nb_gy.resize(total);
+    m_vl_x = x;
+    m_vl_valid = true;
+    ++m_rebuilds;
+}
+
+void Integrator::pair_pass()
+{
+    switch (m_kernel.type()) {
+    case KernelType::Hyperbolic: pair_pass_impl<KernelType::Hyperbolic>(); break;
+    case KernelType::CubicSpline: pair_pass_impl<KernelType::CubicSpline>(); break;
+    case KernelType::WendlandC2: pair_pass_impl<KernelType::WendlandC2>(); break;
+    }
+}
+
+template <KernelType K> void Integrator::pair_pass_impl()
+{
+    // The short-range pair data (x_ij, W_ij, grad_i W_ij over r < 2h) on the short Verlet list, and
+    // the cohesive acceleration du_i/dt = 2 a sum_j m_j grad_i W^H_ij over r < 2H on the long one
+    // (plain gradient, physics.md section 5). Branch-free: candidates beyond a support give exact
+    // zeros, so the sums equal those over the exact neighbour sets.
+    using Shape = KernelShape<K>;
+    const Real* x = m_drop.positions().data();
+    const Real* m = m_drop.mass().data();
+    const Index n = m_drop.size();
+    const Real rs2 = m_kernel.support() * m_kernel.support();
+    const Real rl2 = m_kernel_long.support() * m_kernel_long.support();
+    const Real ihs = m_kernel.inv_h(), ihl = m_kernel_long.inv_h();
+    const Real ws = m_kernel.alpha(), gs = m_kernel.alpha() * ihs;
+    const Real gl = 2 * m_p.alpha * m_kernel_long.alpha() * ihl;
+    const std::int32_t* vl_j = m_vl_j.data();
+    const std::int32_t* nb_j = m_nb_j.data();
+    Real *nb_dx = m_nb_dx.data(), *nb_dy = m_nb_dy.data(), *nb_w = m_nb_w.data();
+    Real *nb_gx = m_nb_gx.data(), *nb_gy = m_nb_gy.data();
+    Index short_pairs = 0, long_pairs = 0;
+#pragma omp parallel for schedule(static) reduction(+ : short_pairs, long_pairs)
+    for (Index i = 0; i < n; ++i) {
+        const Real xi = x[2 * i], yi = x[2 * i + 1];
+        const Index sb = m_nb_start[static_cast<std::size_t>(i)], se = m_nb_start[static_cast<std::size_t>(i) + 1];
+        Index ns = 0;
+#pragma omp simd reduction(+ : ns)
+        for (Index p = sb; p < se; ++p) {
+            const std::int32_t j = nb_j[p];
+            const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
+            const Real r2 = dx * dx + dy * dy;
+            const Real r = std::sqrt(r2);
+            // grad_i W_ij = (x_ij / r) dW/dr; coincident particles exert no gradient.
+            const Real inv_r = r > 0 ? 1 / r : Real(0);
+            const Real R = r * ihs;
+            const Real f = gs * Shape::df(R) * inv_r;
+            nb_dx[p] = dx;
+            nb_dy[p] = dy;
+            nb_w[p] = ws * Shape::f(R);
+            nb_gx[p] = f * dx;
+            nb_gy[p] = f * dy;
+            ns += r2 < rs2;
+        }
+        const Index lb = m_vl_start[static_cast<std::size_t>(i)], le = m_vl_start[static_cast<std::size_t>(i) + 1];
+        Real ax = 0, ay = 0;
+        Index nl = 0;
+#pragma omp simd reduction(+ : ax, ay, nl)
+        for (Index p = lb; p < le; ++p) {
+            const std::int32_t j = vl_j[p];
+            const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
+            const Real r2 = dx * dx + dy * dy;
+            const Real r = std::sqrt(r2);
+            const Real inv_r = r > 0 ? 1 / r : Real(0);
+            const Real fl = m[j] * Shape::df(r * ihl) * inv_r;
+            ax += fl * dx;
+            ay += fl * dy;
+            nl += r2 < rl2;
+        }
+        m_acoh(i, 0) = gl * ax;
+        m_acoh(i, 1) = gl * ay;
+        short_pairs += ns;
+        long_pairs += nl;
+    }
+    m_short_pairs = short_pairs;
+    m_long_pairs = long_pairs;
+}
+
+void Integrator::shepard_filter()
+{
+    // rho_i <- sum_j m_j W_ij / sum_j (m_j / rho_j) W_ij, self included.
+    const Index n = m_drop.size();
+    const VectorX& m = m_drop.mass();
+    const VectorX rho_old = m_drop.density();
+    VectorX& rho = m_drop.density();
+    const Real w0 = m_kernel.w(0);
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        Real num = m[i] * w0, den = m[i] / rho_old[i] * w0;
+        for (Index p = m_nb_start[static_cast<std::size_t>(i)]; p < m_nb_start[static_cast<std::size_t>(i) + 1]; ++p) {
+            const Index j = m_nb_j[static_cast<std::size_t>(p)];
+            const Real w = m_nb_w[static_cast<std::size_t>(p)];
+            num += m[j] * w;
+            den += m[j] / rho_old[j] * w;
+        }
+        rho[i] = num / den;
+    }
+}
+
+void Integrator::density_pass()
+{
+    const Index n = m_drop.size();
+    const RowMatrixX2& u = m_drop.velocities();
+    const VectorX& rho = m_drop.density();
+    const VectorX& T = m_drop.temperature();
+    const VectorX& m = m_drop.mass();
+    const Real k = m_p.k, b = m_p.beta, eta = m_p.eta;
+    const Real bulk = m_p.zeta - eta; // zeta - (2/d) eta with d = 2
+    const bool kgc = m_p.kgc;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        // A_i = sum_j V_j grad_i W_ij (x) x_ji;  B_i = sum_j V_j u_ji (x) grad_i W_ij;
+        // C_i = sum_j m_j u_ij (x) grad_i W_ij.
+        Real a00 = 0, a01 = 0, a10 = 0, a11 = 0;
+        Real b00 = 0, b01 = 0, b10 = 0, b11 = 0;
+        Real c00 = 0, c01 = 0, c10 = 0, c11 = 0;
+        const Real uix = u(i, 0), uiy = u(i, 1);
+        for (Index p = m_nb_start[static_cast<std::size_t>(i)]; p < m_nb_start[static_cast<std::size_t>(i) + 1]; ++p) {
+            const std::size_t q = static_cast<std::size_t>(p);
+            const Index j = m_nb_j[q];
+            const Real V = m[j] / rho[j];
+            const Real gx = m_nb_gx[q], gy = m_nb_gy[q];
+            const Real xjx = -m_nb_dx[q], xjy = -m_nb_dy[q];
+            a00 += V * gx * xjx;
+            a01 += V * gx * xjy;
+            a10 += V * gy * xjx;
+            a11 += V * gy * xjy;
+            const Real ujx = u(j, 0) - uix, ujy = u(j, 1) - uiy;
+            b00 += V * ujx * gx;
+            b01 += V * ujx * gy;
+            b10 += V * ujy * gx;
+            b11 += V * ujy * gy;
+            c00 -= m[j] * ujx * gx;
+            c01 -= m[j] * ujx * gy;
+            c10 -= m[j] * ujy * gx;
+            c11 -= m[j] * ujy * gy;
+        }
+        Mat2 A, B, C;
+        A << a00, a01, a10, a11;
+        B << b00, b01, b10, b11;
+        C << c00, c01, c10, c11;
+        const Mat2 L = kgc ? correction_from(A) : Mat2::Identity();
+        // Corrected gradients: (grad u)_i = B_i L_i^T;  drho_i/dt = sum_j m_j u_ij . L_i grad W = L_i : C_i.
+        const Mat2 J = B * L.transpose();
+        const Real drho = (L.array() * C.array()).sum();
+        // tau = eta (J + J^T) + (zeta - eta) tr(J) I;  S = -p I + tau;  P = S / rho^2,
+        // with the repulsive pressure p = rho k T / (1 - b rho) (physics.md section 3).
+        const Real pr = rho[i] * k * T[i] / (1 - b * rho[i]);
+        Mat2 S = eta * (J + J.transpose());
+        const Real iso = bulk * J.trace() - pr;
+        S(0, 0) += iso;
+        S(1, 1) += iso;
+        m_L[static_cast<std::size_t>(i)] = L;
+        m_gradu[static_cast<std::size_t>(i)] = J;
+        m_P[static_cast<std::size_t>(i)] = S / (rho[i] * rho[i]);
+        m_d.density_rate[i] = drho;
+    }
+}
+
+void Integrator::force_pass()
+{
+    const Index n = m_drop.size();
+    const RowMatrixX2& u = m_drop.velocities();
+    const VectorX& rho = m_drop.density();
+    const VectorX& T = m_drop.temperature();
+    const VectorX& m = m_drop.mass();
+    const Real kappa2 = 2 * m_p.kappa;
+    const Real reg = m_p.heat_regulariser * m_p.h * m_p.h;
+    const Real inv_c = 1.0 / m_p.heat_capacity();
+    const bool kgc = m_p.kgc;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        Real ax = 0, ay = 0, de = 0;
+        const Mat2& Li = m_L[static_cast<std::size_t>(i)];
+        const Mat2& Pi = m_P[static_cast<std::size_t>(i)];
+        const Real uix = u(i, 0), uiy = u(i, 1);
+        for (Index p = m_nb_start[static_cast<std::size_t>(i)]; p < m_nb_start[static_cast<std::size_t>(i) + 1]; ++p) {
+            const std::size_t q = static_cast<std::size_t>(p);
+            const Index j = m_nb_j[q];
+            const std::size_t js = static_cast<std::size_t>(j);
+            const Real gx = m_nb_gx[q], gy = m_nb_gy[q];
+            // G_ij = (L_i + L_j)/2 grad_i W_ij keeps the pair force antisymmetric.
+            Real Gx = gx, Gy = gy;
+            if (kgc) {
+                const Mat2 Lm = 0.5 * (Li + m_L[js]);
+                Gx = Lm(0, 0) * gx + Lm(0, 1) * gy;
+                Gy = Lm(1, 0) * gx + Lm(1, 1) * gy;
+            }
+            const Mat2 Pij = Pi + m_P[js];
+            const Real PGx = Pij(0, 0) * Gx + Pij(0, 1) * Gy;
+            const Real PGy = Pij(1, 0) * Gx + Pij(1, 1) * Gy;
+            // du_i/dt = sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) . G_ij
+            ax += m[j] * PGx;
+            ay += m[j] * PGy;
+            // deps_i/dt (work) = -1/2 sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) : (u_ij (x) G_ij)
+            de -= 0.5 * m[j] * ((uix - u(j, 0)) * PGx + (uiy - u(j, 1)) * PGy);
+            // deps_i/dt (heat) = kappa sum_j 2 m_j (x_j - x_i).grad_i W_ij (T_j - T_i)
+            //                    / (rho_i rho_j (r^2 + 0.01 h^2))
+            const Real dx = m_nb_dx[q], dy = m_nb_dy[q];
+            const Real r2 = dx * dx + dy * dy;
+            de += kappa2 * m[j] * (-(dx * gx + dy * gy)) * (T[j] - T[i]) / (rho[i] * rho[j] * (r2 + reg));
+        }
+        m_d.acceleration(i, 0) = ax + m_acoh(i, 0);
+        m_d.acceleration(i, 1) = ay + m_acoh(i, 1);
+        m_d.temperature_rate[i] = de * inv_c;
+    }
+}
+
+void Integrator::evaluate(bool shepard)
+{
+    Clock clock;
+    update_verlet_list();
+    m_times.neighbours += clock.lap();
+    pair_pass();
+    m_times.pairs += clock.lap();
+    if (shepard) shepard_filter();
+    check_state("in the derivative evaluation");
+    density_pass();
+    m_times.density += clock.lap();
+    force_pass();
+    m_times.force += clock.lap();
+    m_have_d = true;
+}
+
+void Integrator::apply_controls()
+{
+    if (m_p.thermostat_on) m_drop.temperature().setConstant(m_p.thermostat);
+    if (m_p.damping > 0) m_drop.velocities() *= std::exp(-m_p.damping * m_p.dt);
+}
+
+void Integrator::step_leapfrog()
+{
+    // Kick-drift-kick: u, rho and T share the kicks; forces at the drifted positions with the
+    // half-step velocity, density and temperature.
+    Clock clock;
+    const Real half = 0.5 * m_p.dt;
+    Drop& d = m_drop;
+    d.velocities() += half * m_d.acceleration;
+    d.density() += half * m_d.density_rate;
+    d.temperature() += half * m_d.temperature_rate;
+    d.positions() += m_p.dt * d.velocities();
+    m_times.integration += clock.lap();
+    evaluate(shepard_due());
+    clock.lap();
+    d.velocities() += half * m_d.acceleration;
+    d.density() += half * m_d.density_rate;
+    d.temperature() += half * m_d.temperature_rate;
+    apply_controls();
+    m_times.integration += clock.lap();
+}
+
+void Integrator::step_predictor_corrector()
+{
+    // Heun: y* = y0 + dt f(y0);  y1 = y0 + dt/2 (f(y0) + f(y*)).
+    Drop& d = m_drop;
+    evaluate(shepard_due());
+    Clock clock;
+    const RowMatrixX2 x0 = d.positions(), u0 = d.velocities();
+    const VectorX rho0 = d.density(), T0 = d.temperature();
+    const Derivatives d0 = m_d;
+    const Real dt = m_p.dt;
+    d.positions() = x0 + dt * u0;
+    d.velocities() = u0 + dt * d0.acceleration;
+    d.density() = rho0 + dt * d0.density_rate;
+    d.temperature() = T0 + dt * d0.temperature_rate;
+    const RowMatrixX2 u_pred = d.velocities();
+    m_times.integration += clock.lap();
+    evaluate(false);
+    clock.lap();
+    d.positions() = x0 + 0.5 * dt * (u0 + u_pred);
+    d.velocities() = u0 + 0.5 * dt * (d0.acceleration + m_d.acceleration);
+    d.density() = rho0 + 0.5 * dt * (d0.density_rate + m_d.density_rate);
+    d.temperature() = T0 + 0.5 * dt * (d0.temperature_rate + m_d.temperature_rate);
+    m_have_d = false; // the last evaluation was at the predictor, not at y1
+    apply_controls();
+    m_times.integration += clock.lap();
+}
+
+void Integrator::check_state(const char* where) const
+{
+    const Drop& d = m_drop;
+    for (Index i = 0; i < d.size(); ++i) {
+        const char* quantity = nullptr;
+        Real value = 0;
+        std::string limit;
+        if (!std::isfinite(d.positions()(i, 0)) || !std::isfinite(d.positions()(i, 1))) {
+            quantity = "position";
+            value = std::isfinite(d.positions()(i, 0)) ? d.positions()(i, 1) : d.positions()(i, 0);
+            limit = "must be finite";
+        } else if (!std::isfinite(d.velocities()(i, 0)) || !std::isfinite(d.velocities()(i, 1))) {
+            quantity = "velocity";
+            value = std::isfinite(d.velocities()(i, 0)) ? d.velocities()(i, 1) : d.velocities()(i, 0);
+            limit = "must be finite";
+        } else if (!(d.density()[i] > 0) || !(d.density()[i] < m_inv_b)) {
+            quantity = "density";
+            value = d.density()[i];
+            std::ostringstream s;
+            s << "must lie in (0, 1/beta = " << m_inv_b << ")";
+            limit = s.str();
+        } else if (!(d.temperature()[i] >= 0) || !std::isfinite(d.temperature()[i])) {
+            quantity = "temperature";
+            value = d.temperature()[i];
+            limit = "must be finite and >= 0";
+        }
+        if (quantity) {
+            std::ostringstream msg;
+            msg << "numerical failure at step " << m_step + 1 << " (t = " << m_time + m_p.dt << ") " << where
+                << ": particle " << i << " " << quantity << " = " << value << " " << limit
+                << "; the drop is left at step " << m_step << " (try a smaller dt or stronger damping)";
+            throw NumericalError(m_step + 1, i, quantity, value, msg.str());
+        }
+    }
+}
+
+void Integrator::run(Index steps)
+{
+    if (steps < 0) {
+        std::ostringstream msg;
+        msg << "steps must be >= 0, got " << steps;
+        throw std::invalid_argument(msg.str());
+    }
+    if (steps == 0) return;
+    const bool leapfrog = m_p.scheme == "leapfrog";
+    if (leapfrog && !derivatives_current()) {
+        check_state("before the first step");
+        evaluate(false);
+    }
+    Drop& d = m_drop;
+    RowMatrixX2 bx, bu;
+    VectorX brho, bT;
+    Derivatives bd;
+    for (Index s = 0; s < steps; ++s) {
+        bx = d.positions();
+        bu = d.velocities();
+        brho = d.density();
+        bT = d.temperature();
+        bd = m_d;
+        const bool had_d = m_have_d;
+        try {
+            if (leapfrog)
+                step_leapfrog();
+            else
+                step_predictor_corrector();
+            check_state("after the step");
+        } catch (const NumericalError&) {
+            d.positions() = bx;
+            d.velocities() = bu;
+            d.density() = brho;
+            d.temperature() = bT;
+            d.refresh_thermal_energy();
+            m_d = bd;
+            m_have_d = had_d;
+            m_d_hash = state_hash();
+            throw;
+        }
+        ++m_step;
+        m_time += m_p.dt;
+    }
+    d.refresh_thermal_energy();
+    m_d_hash = state_hash();
+}
+
+VectorX Integrator::cohesive_density() const
+{
+    const Drop& d = m_drop;
+    const Index n = d.size();
+    CellList cells(m_kernel_long.support(), m_kernel_long.support());
+    cells.build(d.positions());
+    VectorX rhoH(n);
+    const Real w0 = m_kernel_long.w(0);
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        Real s = d.mass()[i] * w0;
+        cells.for_each_neighbour(d.positions(), i, m_kernel_long.support(),
+                                 [&](Index j, Real, Real, Real r2) { s += d.mass()[j] * m_kernel_long.w(std::sqrt(r2)); });
+        rhoH[i] = s;
+    }
+    return rhoH;
+}
+
+VectorX Integrator::pressure() const
+{
+    const Drop& d = m_drop;
+    VectorX p(d.size());
+    for (Index i = 0; i < d.size(); ++i) {
+        const Real rho = d.density()[i];
+        p[i] = rho * m_p.k * d.temperature()[i] / (1 - m_p.beta * rho) - m_p.alpha * rho * rho;
+    }
+    return p;
+}
+
+Energy Integrator::energy() const
+{
+    const Drop& d = m_drop;
+    const VectorX rhoH = cohesive_density();
+    Energy e;
+    const Real c = m_p.heat_capacity();
+    for (Index i = 0; i < d.size(); ++i) {
+        const Real m = d.mass()[i];
+        e.kinetic += 0.5 * m * d.velocities().row(i).squaredNorm();
+        e.thermal += m * c * d.temperature()[i];
+        e.cohesive -= m_p.alpha * m * rhoH[i];
+    }
+    e.total = e.kinetic + e.thermal + e.cohesive;
+    return e;
+}
+
+Vec2 Integrator::momentum() const
+{
+    Vec2 s = Vec2::Zero();
+    for (Index i = 0; i < m_drop.size(); ++i) s += m_drop.mass()[i] * m_drop.velocities().row(i).transpose();
+    return s;
+}
+
+Real Integrator::angular_momentum() const
+{
+    Real s = 0;
+    const auto& x = m_drop.positions();
+    const auto& u = m_drop.velocities();
+    for (Index i = 0; i < m_drop.size(); ++i) s += m_drop.mass()[i] * (x(i, 0) * u(i, 1) - x(i, 1) * u(i, 0));
+    return s;
+}
+
+} // namespace vdwdrop

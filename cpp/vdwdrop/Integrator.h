@@ -1,0 +1,158 @@
+//! \file Integrator.h
+//! \brief Time integration of the modified SPH van der Waals model (physics.md sections 3-6).
+#pragma once
+
+#include "vdwdrop/CellList.h"
+#include "vdwdrop/Drop.h"
+#include "vdwdrop/Kernel.h"
+#include "vdwdrop/Parameters.h"
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace vdwdrop {
+
+//! A run that failed numerically (NaN, density >= 1/b, negative temperature). The drop is left as
+//! it was after the last good step.
+class NumericalError : public std::runtime_error {
+public:
+    NumericalError(Index step, Index particle, std::string quantity, Real value, const std::string& what)
+        : std::runtime_error(what), step(step), particle(particle), quantity(std::move(quantity)), value(value)
+    {
+    }
+    Index step;           //!< the step that failed (1-based count of the step being taken)
+    Index particle;       //!< the first failing particle
+    std::string quantity; //!< "density", "temperature", "position", "velocity"
+    Real value;           //!< its value
+};
+
+//! Energy budget, E = sum m (|u|^2 / 2 + eps) - a sum m rho^H (physics.md section 5).
+struct Energy {
+    Real kinetic = 0, thermal = 0, cohesive = 0, total = 0;
+};
+
+//! Time derivatives of the evolved fields at one state.
+struct Derivatives {
+    RowMatrixX2 acceleration; //!< du/dt (N x 2)
+    VectorX density_rate;     //!< drho/dt
+    VectorX temperature_rate; //!< dT/dt = (deps/dt) / c
+};
+
+//! Wall-clock seconds spent in each phase since construction (or the last reset).
+//! neighbours: Verlet-list rebuilds; pairs: the fused pass over the Verlet list (short-range pair
+//! list and cohesive force); density: correction/density pass; force: short-range force pass.
+struct PhaseTimes {
+    double neighbours = 0, pairs = 0, density = 0, force = 0, integration = 0;
+};
+
+//! Advances a Drop in time. Holds a reference to the drop, which must outlive it.
+/*! One evaluation of the derivatives, in this order:
+    1. Verlet list (r < 2H + skin, each particle's neighbours sorted by index) rebuilt from the
+       cell list when some particle has moved more than skin/2 since the last build;
+    2. pair pass over the Verlet list: the short-range pair list (r < 2h, with W_ij and
+       grad_i W_ij) and the cohesive acceleration 2 a sum_j m_j grad_i W^H_ij (r < 2H);
+    3. Shepard filter on this step if due: rho_i <- sum_j m_j W_ij / sum_j V_j W_ij;
+    4. density/correction pass: A_i, L_i, (grad u)_i, drho_i/dt, stress S_i, P_i = S_i / rho_i^2;
+    5. force pass: short-range momentum, work and heat terms with G_ij = (L_i + L_j)/2 grad_i W_ij.
+    Each particle gathers over its neighbours in increasing index; no atomics. Results therefore do
+    not depend on the thread count, the skin, or when the Verlet list was rebuilt.
+*/
+class Integrator {
+public:
+    Integrator(Drop& drop, Parameters params);
+
+    //! Advance `steps` steps. On a numerical failure throws NumericalError with the drop restored
+    //! to the last good step.
+    void run(Index steps);
+
+    const Parameters& parameters() const noexcept { return m_p; }
+    const Kernel& kernel() const noexcept { return m_kernel; }
+    const Kernel& cohesive_kernel() const noexcept { return m_kernel_long; }
+    Drop& drop() noexcept { return m_drop; }
+
+    //! Hold T at `temperature` (> 0) after every step, or switch the thermostat off.
+    void set_thermostat(bool on, Real temperature);
+    //! Velocity damping rate (>= 0).
+    void set_damping(Real rate);
+
+    Real time() const noexcept { return m_time; }
+    Index step_count() const noexcept { return m_step; }
+    //! Restore the clock (checkpoints). Invalidates cached derivatives.
+    void set_clock(Real time, Index step);
+
+    Energy energy() const;
+    Vec2 momentum() const;
+    //! Total angular momentum about the origin, sum m (x u_y - y u_x).
+    Real angular_momentum() const;
+    //! rho^H_i = sum_j m_j W^H_ij (self included), the density the cohesive energy uses.
+    VectorX cohesive_density() const;
+    //! Full vdW pressure p_i = rho k T / (1 - b rho) - a rho^2 with the evolved density.
+    VectorX pressure() const;
+
+    //! Derivatives at the current state (evaluated on demand), the corrected velocity gradients
+    //! and the correction matrices L_i of that evaluation. Diagnostic access for tests and analysis.
+    const Derivatives& derivatives();
+    const std::vector<Mat2>& velocity_gradient();
+    const std::vector<Mat2>& correction_matrices();
+
+    //! Cached derivatives valid for the current drop state? (False after the drop was changed.)
+    bool derivatives_current() const;
+    //! Install derivatives (checkpoint restore) as valid for the current drop state.
+    void set_derivatives(const Derivatives& d);
+
+    const PhaseTimes& phase_times() const noexcept { return m_times; }
+    void reset_phase_times() noexcept { m_times = PhaseTimes(); }
+    //! Pairs (i, j), counted once per direction, in the last evaluation's short and long lists.
+    Index short_pairs() const noexcept { return m_short_pairs; }
+    Index long_pairs() const noexcept { return m_long_pairs; }
+    //! Verlet-list rebuilds since construction.
+    Index list_rebuilds() const noexcept { return m_rebuilds; }
+
+private:
+    void evaluate(bool shepard);
+    void update_verlet_list();
+    void pair_pass();
+    template <KernelType K> void pair_pass_impl();
+    void shepard_filter();
+    void density_pass();
+    void force_pass();
+    void step_leapfrog();
+    void step_predictor_corrector();
+    void apply_controls();
+    void check_state(const char* where) const;
+    std::uint64_t state_hash() const;
+    bool shepard_due() const noexcept;
+
+    Drop& m_drop;
+    Parameters m_p;
+    Kernel m_kernel, m_kernel_long;
+    Real m_time = 0;
+    Index m_step = 0;
+    Real m_inv_b;
+
+    CellList m_cells;
+    // Verlet lists (CSR, sorted by j): long r < 2H + skin, short r < 2h + skin, and the positions
+    // they were built at.
+    std::vector<Index> m_vl_start, m_nb_start;
+    std::vector<std::int32_t> m_vl_j, m_nb_j;
+    RowMatrixX2 m_vl_x;
+    bool m_vl_valid = false;
+    Index m_rebuilds = 0;
+    // Short-range pair data on the short Verlet list's slots: x_ij, W_ij, grad_i W_ij, all exactly
+    // zero for candidates at r >= 2h, so the passes over them need no branch.
+    std::vector<Real> m_nb_dx, m_nb_dy, m_nb_w, m_nb_gx, m_nb_gy;
+    RowMatrixX2 m_acoh; //!< cohesive acceleration of the last pair pass
+
+    // Per-particle scratch of one evaluation.
+    std::vector<Mat2> m_L, m_gradu, m_P;
+    Derivatives m_d;
+    bool m_have_d = false;
+    std::uint64_t m_d_hash = 0;
+
+    PhaseTimes m_times;
+    Index m_short_pairs = 0, m_long_pairs = 0;
+};
+
+} // namespace vdwdrop

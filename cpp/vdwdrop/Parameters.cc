@@ -1,0 +1,57 @@
+//! \file Parameters.cc
+#include "vdwdrop/Parameters.h"
+
+#include "vdwdrop/Kernel.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace vdwdrop {
+
+namespace {
+[[noreturn]] void reject(const char* name, Real value, const char* allowed)
+{
+    std::ostringstream msg;
+    msg << "parameter '" << name << "' = " << value << " is not allowed; it must be " << allowed;
+    throw std::invalid_argument(msg.str());
+}
+void positive(const char* name, Real v)
+{
+    if (!(v > 0) || !std::isfinite(v)) reject(name, v, "a finite number > 0");
+}
+void non_negative(const char* name, Real v)
+{
+    if (!(v >= 0) || !std::isfinite(v)) reject(name, v, "a finite number >= 0");
+}
+} // namespace
+
+void Parameters::validate() const
+{
+    positive("dt", dt);
+    Kernel::parse(kernel);
+    positive("h", h);
+    positive("H", H);
+    if (H < h) {
+        std::ostringstream msg;
+        msg << "parameter 'H' = " << H << " is not allowed; it must be >= h = " << h;
+        throw std::invalid_argument(msg.str());
+    }
+    non_negative("alpha", alpha);
+    positive("beta", beta);
+    positive("k", k);
+    positive("xi", xi);
+    non_negative("kappa", kappa);
+    non_negative("eta", eta);
+    non_negative("zeta", zeta);
+    if (shepard_every < 0) reject("shepard_every", shepard_every, "an integer >= 0 (0 = off)");
+    if (thermostat_on) positive("thermostat", thermostat);
+    non_negative("damping", damping);
+    if (scheme != "leapfrog" && scheme != "predictor_corrector")
+        throw std::invalid_argument("parameter 'scheme' = '" + scheme
+                                    + "' is not allowed; it must be 'leapfrog' or 'predictor_corrector'");
+    positive("heat_regulariser", heat_regulariser);
+    non_negative("skin", skin);
+}
+
+} // namespace vdwdrop

@@ -1,0 +1,55 @@
+//! Integrator checks in C++ alone: pair forces, momentum conservation, thread invariance.
+#include "check.h"
+#include "vdwdrop/Integrator.h"
+#include "vdwdrop/Threads.h"
+
+using namespace vdwdrop;
+
+namespace {
+Drop pair_at(double r)
+{
+    RowMatrixX2 x(2, 2);
+    x << -0.5 * r, 0, 0.5 * r, 0;
+    return Drop(x, RowMatrixX2::Zero(2, 2), VectorX::Constant(2, 0.2), VectorX::Ones(2), VectorX::Constant(2, 1.0));
+}
+} // namespace
+
+TEST_CASE(two_particle_short_range_force_is_repulsive_and_antisymmetric)
+{
+    Drop d = pair_at(1.0);
+    Parameters p;
+    p.alpha = 0; // short-range terms only
+    Integrator integ(d, p);
+    const auto& a = integ.derivatives().acceleration;
+    CHECK(a(0, 0) < 0); // particle 0 sits at -x: pushed further left
+    CHECK_CLOSE(a(0, 0), -a(1, 0), 1e-14);
+    CHECK_CLOSE(a(0, 1), 0.0, 1e-14);
+}
+
+TEST_CASE(two_particle_cohesive_force_is_attractive)
+{
+    Drop d = pair_at(3.5); // beyond 2h = 2.7, inside 2H = 5.4: cohesion only
+    Integrator integ(d, Parameters());
+    const auto& a = integ.derivatives().acceleration;
+    CHECK(a(0, 0) > 0);
+    CHECK_CLOSE(a(0, 0), -a(1, 0), 1e-14);
+}
+
+TEST_CASE(momentum_conserved_and_thread_count_invariant)
+{
+    auto run = [](int threads) {
+        set_num_threads(threads);
+        Drop d = Drop::lattice(12, 12, 0.75, 0.2, 1.0);
+        for (Index i = 0; i < d.size(); ++i) d.velocities()(i, 0) = 0.01 * std::sin(double(i));
+        d.velocities().col(0).array() -= d.velocities().col(0).mean();
+        Integrator integ(d, Parameters());
+        integ.run(100);
+        return std::make_pair(d.positions(), integ.momentum());
+    };
+    const auto one = run(1);
+    const auto two = run(2);
+    CHECK(one.first == two.first);
+    CHECK_CLOSE(one.second.norm(), 0.0, 1e-11);
+}
+
+TEST_MAIN()
