@@ -42,6 +42,9 @@ py::dict parameters_dict(const Parameters& p)
     d["eta"] = p.eta;
     d["zeta"] = p.zeta;
     d["kgc"] = p.kgc;
+    d["kgc_none"] = p.kgc_none;
+    d["kgc_full"] = p.kgc_full;
+    d["skin"] = p.skin;
     d["shepard_every"] = p.shepard_every;
     d["thermostat"] = p.thermostat_on ? py::object(py::float_(p.thermostat)) : py::object(py::none());
     d["damping"] = p.damping;
@@ -93,11 +96,14 @@ thermostat : None or a temperature > 0 held after every step (equilibration)
 damping : velocity damping rate >= 0, u ← u exp(−damping dt) each step (equilibration)
 scheme : "leapfrog" (kick-drift-kick) or "predictor_corrector" (Heun, two evaluations a step)
 heat_regulariser : ε in the heat-conduction denominator r² + ε h² (0.01)
+kgc_none, kgc_full : KGC blend by the smaller eigenvalue λ of A_i: none for λ <= kgc_none, full
+    for λ >= kgc_full, linear between (0.5, 0.75)
+skin : Verlet-list skin (0.4); speed only
 )pbdoc")
         .def(py::init([](Drop& drop, Real dt, const std::string& kernel, Real h, Real H, Real alpha, Real beta,
                          Real k, Real xi, Real kappa, Real eta, Real zeta, bool kgc, int shepard_every,
                          std::optional<Real> thermostat, Real damping, const std::string& scheme,
-                         Real heat_regulariser) {
+                         Real heat_regulariser, Real kgc_none, Real kgc_full, Real skin) {
                  Parameters p;
                  p.dt = dt;
                  p.kernel = kernel;
@@ -117,12 +123,16 @@ heat_regulariser : ε in the heat-conduction denominator r² + ε h² (0.01)
                  p.damping = damping;
                  p.scheme = scheme;
                  p.heat_regulariser = heat_regulariser;
+                 p.kgc_none = kgc_none;
+                 p.kgc_full = kgc_full;
+                 p.skin = skin;
                  return new Integrator(drop, p);
              }),
              "drop"_a, py::kw_only(), "dt"_a = 0.005, "kernel"_a = "hyperbolic", "h"_a = 1.35, "H"_a = 2.7,
              "alpha"_a = 2.0, "beta"_a = 0.5, "k"_a = 1.0, "xi"_a = 2.0, "kappa"_a = 5.0, "eta"_a = 1.0,
              "zeta"_a = 0.1, "kgc"_a = true, "shepard_every"_a = 20, "thermostat"_a = py::none(),
-             "damping"_a = 0.0, "scheme"_a = "leapfrog", "heat_regulariser"_a = 0.01, py::keep_alive<1, 2>())
+             "damping"_a = 0.0, "scheme"_a = "leapfrog", "heat_regulariser"_a = 0.01, "kgc_none"_a = 0.5, "kgc_full"_a = 0.75, "skin"_a = 0.4,
+             py::keep_alive<1, 2>())
         .def("run", &Integrator::run, "steps"_a, py::call_guard<py::gil_scoped_release>(), R"pbdoc(
 Advance ``steps`` steps (releases the GIL). On a numerical failure raises NumericalError naming
 the step, the particle and the quantity; the drop is left at the last good step.

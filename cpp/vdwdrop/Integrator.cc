@@ -20,10 +20,7 @@ Parameters validated(Parameters p)
 // Kernel gradient correction is blended out where the smaller eigenvalue of A_i (1 in the bulk)
 // says the support is too one-sided to invert safely: full correction above kgc_full, none below
 // kgc_none, linear in between (physics.md section 4).
-constexpr Real kgc_none = 0.5;
-constexpr Real kgc_full = 0.75;
-
-Mat2 correction_from(const Mat2& A)
+Mat2 correction_from(const Mat2& A, Real kgc_none, Real kgc_full)
 {
     const Real a = A(0, 0), d = A(1, 1), b = 0.5 * (A(0, 1) + A(1, 0));
     const Real mean = 0.5 * (a + d);
@@ -370,10 +367,11 @@ void Integrator::density_pass()
         A << a00, a01, a10, a11;
         B << b00, b01, b10, b11;
         C << c00, c01, c10, c11;
-        const Mat2 L = kgc ? correction_from(A) : Mat2::Identity();
-        // Corrected gradients: (grad u)_i = B_i L_i^T;  drho_i/dt = sum_j m_j u_ij . L_i grad W = L_i : C_i.
+        const Mat2 L = kgc ? correction_from(A, m_p.kgc_none, m_p.kgc_full) : Mat2::Identity();
+        // Corrected velocity gradient (grad u)_i = B_i L_i^T.
         const Mat2 J = B * L.transpose();
         const Real drho = (L.array() * C.array()).sum();
+        (void)drho;
         // tau = eta (J + J^T) + (zeta - eta) tr(J) I;  S = -p I + tau;  P = S / rho^2,
         // with the repulsive pressure p = rho k T / (1 - b rho) (physics.md section 3).
         const Real pr = rho[i] * k * T[i] / (1 - b * rho[i]);
@@ -384,7 +382,6 @@ void Integrator::density_pass()
         m_L[static_cast<std::size_t>(i)] = L;
         m_gradu[static_cast<std::size_t>(i)] = J;
         m_P[static_cast<std::size_t>(i)] = S / (rho[i] * rho[i]);
-        m_d.density_rate[i] = drho;
     }
 }
 
@@ -401,7 +398,7 @@ void Integrator::force_pass()
     const bool kgc = m_p.kgc;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
-        Real ax = 0, ay = 0, de = 0;
+        Real ax = 0, ay = 0, de = 0, drho = 0;
         const Mat2& Li = m_L[static_cast<std::size_t>(i)];
         const Mat2& Pi = m_P[static_cast<std::size_t>(i)];
         const Real uix = u(i, 0), uiy = u(i, 1);
@@ -423,6 +420,8 @@ void Integrator::force_pass()
             // du_i/dt = sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) . G_ij
             ax += m[j] * PGx;
             ay += m[j] * PGy;
+            // drho_i/dt = sum_j m_j u_ij . G_ij
+            drho += m[j] * ((uix - u(j, 0)) * Gx + (uiy - u(j, 1)) * Gy);
             // deps_i/dt (work) = -1/2 sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) : (u_ij (x) G_ij)
             de -= 0.5 * m[j] * ((uix - u(j, 0)) * PGx + (uiy - u(j, 1)) * PGy);
             // deps_i/dt (heat) = kappa sum_j 2 m_j (x_j - x_i).grad_i W_ij (T_j - T_i)
@@ -434,6 +433,7 @@ void Integrator::force_pass()
         m_d.acceleration(i, 0) = ax + m_acoh(i, 0);
         m_d.acceleration(i, 1) = ay + m_acoh(i, 1);
         m_d.temperature_rate[i] = de * inv_c;
+        m_d.density_rate[i] = drho;
     }
 }
 
@@ -461,8 +461,9 @@ void Integrator::apply_controls()
 
 void Integrator::step_leapfrog()
 {
-    // Kick-drift-kick: u, rho and T share the kicks; forces at the drifted positions with the
-    // half-step velocity, density and temperature.
+    // Kick-drift-kick. The forces depend on u, rho and T as well as x, so they are evaluated at
+    // the drifted positions with u, rho, T predicted to the full step (u* = u + dt du/dt, ...):
+    // evaluating them at the half-step values instead makes the scheme first order.
     Clock clock;
     const Real half = 0.5 * m_p.dt;
     Drop& d = m_drop;
@@ -470,12 +471,20 @@ void Integrator::step_leapfrog()
     d.density() += half * m_d.density_rate;
     d.temperature() += half * m_d.temperature_rate;
     d.positions() += m_p.dt * d.velocities();
-    m_times.integration += clock.lap();
-    evaluate(shepard_due());
-    clock.lap();
+    m_half_u = d.velocities();
+    m_half_rho = d.density();
+    m_half_T = d.temperature();
     d.velocities() += half * m_d.acceleration;
     d.density() += half * m_d.density_rate;
     d.temperature() += half * m_d.temperature_rate;
+    m_times.integration += clock.lap();
+    evaluate(false);
+    clock.lap();
+    d.velocities() = m_half_u + half * m_d.acceleration;
+    d.density() = m_half_rho + half * m_d.density_rate;
+    d.temperature() = m_half_T + half * m_d.temperature_rate;
+    // The pair data are those of the final positions, so the Shepard filter can use them.
+    if (shepard_due()) shepard_filter();
     apply_controls();
     m_times.integration += clock.lap();
 }

@@ -53,7 +53,8 @@ struct PhaseTimes {
        cell list when some particle has moved more than skin/2 since the last build;
     2. pair pass over the Verlet list: the short-range pair list (r < 2h, with W_ij and
        grad_i W_ij) and the cohesive acceleration 2 a sum_j m_j grad_i W^H_ij (r < 2H);
-    3. Shepard filter on this step if due: rho_i <- sum_j m_j W_ij / sum_j V_j W_ij;
+    3. Shepard filter if due (predictor-corrector; the leapfrog filters at the end of the step):
+       rho_i <- sum_j m_j W_ij / sum_j V_j W_ij;
     4. density/correction pass: A_i, L_i, (grad u)_i, drho_i/dt, stress S_i, P_i = S_i / rho_i^2;
     5. force pass: short-range momentum, work and heat terms with G_ij = (L_i + L_j)/2 grad_i W_ij.
     Each particle gathers over its neighbours in increasing index; no atomics. Results therefore do
@@ -148,6 +149,8 @@ private:
     // Per-particle scratch of one evaluation.
     std::vector<Mat2> m_L, m_gradu, m_P;
     Derivatives m_d;
+    RowMatrixX2 m_half_u; //!< leapfrog half-step fields
+    VectorX m_half_rho, m_half_T;
     bool m_have_d = false;
     std::uint64_t m_d_hash = 0;
 

@@ -44,6 +44,12 @@ void Parameters::validate() const
     non_negative("kappa", kappa);
     non_negative("eta", eta);
     non_negative("zeta", zeta);
+    if (!(kgc_none >= 0) || !(kgc_none < kgc_full) || !std::isfinite(kgc_full)) {
+        std::ostringstream msg;
+        msg << "parameters 'kgc_none' = " << kgc_none << " and 'kgc_full' = " << kgc_full
+            << " are not allowed; they must satisfy 0 <= kgc_none < kgc_full";
+        throw std::invalid_argument(msg.str());
+    }
     if (shepard_every < 0) reject("shepard_every", shepard_every, "an integer >= 0 (0 = off)");
     if (thermostat_on) positive("thermostat", thermostat);
     non_negative("damping", damping);

@@ -23,6 +23,10 @@ struct Parameters {
     Real eta = 1.0;                    //!< shear viscosity
     Real zeta = 0.1;                   //!< bulk viscosity
     bool kgc = true;                   //!< kernel gradient correction on the short-range terms
+    //! KGC is blended out near the surface by the smaller eigenvalue lambda of A_i (1 in the bulk):
+    //! L_i = A_i^-1 for lambda >= kgc_full, I for lambda <= kgc_none, linear in between.
+    Real kgc_none = 0.5;
+    Real kgc_full = 0.75;
     int shepard_every = 20;            //!< Shepard density filter period in steps (0 = off)
     bool thermostat_on = false;        //!< hold every temperature at `thermostat`
     Real thermostat = 0.2;             //!< thermostat temperature (used when thermostat_on)

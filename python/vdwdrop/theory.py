@@ -1,0 +1,103 @@
+"""Closed-form and near-closed-form results the simulations are compared with.
+
+All in reduced units (m = 1, k = 1). The van der Waals fluid per unit mass (physics.md section 3):
+
+    p(rho, T) = rho k T / (1 - b rho) - a rho^2
+    psi(rho, T) = k T ln(rho / (1 - b rho)) - a rho          (Helmholtz free energy per mass, + c(T))
+    mu(rho, T) = psi + p / rho = k T [ln(rho / (1 - b rho)) + 1 / (1 - b rho)] - 2 a rho
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import optimize
+
+__all__ = [
+    "vdw_pressure",
+    "chemical_potential",
+    "critical_point",
+    "coexistence",
+    "rayleigh_frequency",
+    "viscous_damping",
+    "linear_period",
+]
+
+
+def vdw_pressure(rho, T, alpha=2.0, beta=0.5, k=1.0):
+    """Full vdW pressure p = rho k T / (1 - b rho) - a rho^2."""
+    rho = np.asarray(rho, dtype=float)
+    return rho * k * T / (1.0 - beta * rho) - alpha * rho**2
+
+
+def chemical_potential(rho, T, alpha=2.0, beta=0.5, k=1.0):
+    """mu = k T [ln(rho / (1 - b rho)) + 1 / (1 - b rho)] - 2 a rho (per unit mass)."""
+    rho = np.asarray(rho, dtype=float)
+    return k * T * (np.log(rho / (1.0 - beta * rho)) + 1.0 / (1.0 - beta * rho)) - 2.0 * alpha * rho
+
+
+def critical_point(alpha=2.0, beta=0.5, k=1.0):
+    """(T_c, rho_c, p_c) = (8a / (27 b k), 1 / (3b), a / (27 b^2))."""
+    return 8.0 * alpha / (27.0 * beta * k), 1.0 / (3.0 * beta), alpha / (27.0 * beta**2)
+
+
+def coexistence(T, alpha=2.0, beta=0.5, k=1.0):
+    """Liquid and vapour densities at temperature T < T_c by Maxwell's equal-area construction.
+
+    Solves mu(rho_l) = mu(rho_g) and p(rho_l) = p(rho_g): for each trial liquid density the vapour
+    density with the same chemical potential is found on the gas branch (in log space, since it is
+    ~1e-8 at T = 0.2), and the pressure difference is brought to zero by bracketing.
+
+    Returns
+    -------
+    (rho_liquid, rho_vapour)
+    """
+    Tc, _, _ = critical_point(alpha, beta, k)
+    if not (0 < T < Tc):
+        raise ValueError(f"temperature must lie in (0, T_c = {Tc:.6g}) for coexistence, got {T}")
+    p = lambda r: float(vdw_pressure(r, T, alpha, beta, k))
+    mu = lambda r: float(chemical_potential(r, T, alpha, beta, k))
+    dp = lambda r: k * T / (1.0 - beta * r) ** 2 - 2.0 * alpha * r
+    # Spinodals: dp/drho = 0 at the local maximum (gas side) and minimum (liquid side) of p.
+    rmax = 1.0 / beta
+    grid = np.linspace(rmax * 1e-9, rmax * (1 - 1e-12), 400001)
+    unstable = grid[dp(grid) < 0]
+    lo = optimize.brentq(dp, grid[0], unstable.min() + 1e-15)
+    hi = optimize.brentq(dp, unstable.max(), rmax * (1 - 1e-12))
+    p_top = p(lo)
+
+    mu_top = mu(lo)
+
+    def gas_partner(rl):
+        """Vapour density with the liquid's chemical potential (mu increases along the gas branch)."""
+        target = mu(rl)
+        if target >= mu_top:
+            return lo
+        return math.exp(optimize.brentq(lambda lr: mu(math.exp(lr)) - target, -740.0, math.log(lo), xtol=1e-14))
+
+    try:
+        upper = optimize.brentq(lambda r: p(r) - p_top, hi, rmax * (1 - 1e-15), xtol=1e-15)
+        rl = optimize.brentq(lambda r: p(r) - p(gas_partner(r)), hi, upper, xtol=1e-15)
+    except ValueError as err:  # the vapour density underflows at very low T
+        raise RuntimeError(f"Maxwell construction failed at T = {T} (vapour density below 1e-300?): {err}") from None
+    return float(rl), float(gas_partner(rl))
+
+
+def rayleigh_frequency(sigma, rho, R, mode=2):
+    """Inviscid 2D (cylinder) drop frequency: omega_n^2 = n (n^2 - 1) sigma / (rho R^3); n = 2 gives 6 sigma/(rho R^3)."""
+    return math.sqrt(mode * (mode**2 - 1) * sigma / (rho * R**3))
+
+
+def viscous_damping(eta, rho, R):
+    """Small-viscosity damping rate of the n = 2 mode in 2D: gamma_2 = 4 nu / R^2, nu = eta / rho."""
+    return 4.0 * (eta / rho) / R**2
+
+
+def linear_period(sigma, rho, R, eta=0.0):
+    """Period 2 pi / sqrt(omega_2^2 - gamma_2^2) of the damped linear n = 2 oscillation."""
+    w = rayleigh_frequency(sigma, rho, R)
+    g = viscous_damping(eta, rho, R)
+    if g >= w:
+        return math.inf
+    return 2.0 * math.pi / math.sqrt(w * w - g * g)

@@ -1,0 +1,169 @@
+"""The modified SPH scheme: pair forces, conservation, consistency, determinism, validation."""
+
+import numpy as np
+import pytest
+
+import vdwdrop
+
+
+def test_two_particle_short_range_force_repulsive_and_antisymmetric(two_particle_drop):
+    d = two_particle_drop(1.0)
+    integ = vdwdrop.Integrator(d, alpha=0.0)  # short-range terms alone
+    a, _, _ = integ.derivatives()
+    assert a[0, 0] < 0 < a[1, 0]  # pushed apart
+    np.testing.assert_allclose(a[0], -a[1], atol=1e-14)
+    # it grows on approach with the hyperbolic kernel
+    closer = vdwdrop.Integrator(two_particle_drop(0.5), alpha=0.0).derivatives()[0]
+    assert abs(closer[0, 0]) > abs(a[0, 0])
+
+
+def test_two_particle_cohesive_force_attractive(two_particle_drop):
+    d = two_particle_drop(4.0)  # 2h = 2.7 < r < 2H = 5.4: cohesion only
+    a, _, _ = vdwdrop.Integrator(d).derivatives()
+    assert a[0, 0] > 0 > a[1, 0]
+    np.testing.assert_allclose(a[0], -a[1], atol=1e-15)
+    # it is 2 a m dW^H/dr along the pair
+    k = vdwdrop.Kernel("hyperbolic", 2.7)
+    assert a[1, 0] == pytest.approx(2 * 2.0 * 1.0 * k.dwdr(4.0))
+
+
+def test_linear_momentum_conserved_with_every_term(drop_factory):
+    d = drop_factory(30, jitter=0.05, seed=3)
+    rng = np.random.default_rng(4)
+    d.velocities = rng.normal(0, 0.05, size=(900, 2))
+    d.velocities -= d.velocities.mean(axis=0)
+    d.temperature = rng.uniform(0.15, 0.25, size=900)
+    integ = vdwdrop.Integrator(d)
+    p0 = integ.momentum()
+    integ.run(500)
+    assert np.abs(integ.momentum() - p0).max() < 1e-11
+
+
+def test_total_energy_drift_below_1e_4(drop_factory):
+    # Measured: relative drift 9.0e-7 after 2000 steps (dt = 0.005, every term on).
+    d = drop_factory(30)
+    integ = vdwdrop.Integrator(d)
+    e0 = integ.energy()
+    integ.run(2000)
+    e1 = integ.energy()
+    assert e1["kinetic"] > 1.0  # the block really condenses and moves
+    assert e1["thermal"] > e0["thermal"] * 1.2  # and heats
+    drift = abs(e1["total"] - e0["total"]) / abs(e0["total"])
+    assert drift < 1e-4
+
+
+def test_energy_drift_is_second_order_in_dt(drop_factory):
+    drifts = []
+    for dt in (0.005, 0.0025):
+        d = drop_factory(20)
+        integ = vdwdrop.Integrator(d, dt=dt)
+        e0 = integ.energy()["total"]
+        integ.run(int(round(5.0 / dt)))
+        drifts.append(abs(integ.energy()["total"] - e0))
+    assert drifts[0] / drifts[1] > 3.0  # ~4 for a second-order scheme
+
+
+def test_kgc_velocity_gradient_exact_for_linear_field(drop_factory):
+    d = drop_factory(20, jitter=0.1, seed=5)
+    G = np.array([[0.3, -0.7], [1.1, 0.2]])
+    d.velocities = d.positions @ G.T  # u_k = G_kl x_l
+    integ = vdwdrop.Integrator(d)
+    grad = integ.velocity_gradient()
+    r = np.linalg.norm(d.positions, axis=1)
+    interior = r < 4.0
+    assert interior.sum() > 30
+    np.testing.assert_allclose(grad[interior], np.broadcast_to(G, grad[interior].shape), atol=1e-12)
+    # without the correction the same gradient is only approximate
+    plain = vdwdrop.Integrator(d.copy(), kgc=False).velocity_gradient()
+    assert np.abs(plain[interior] - G).max() > 1e-3
+
+
+def test_bitwise_identical_for_one_and_two_threads(drop_factory):
+    results = []
+    for n in (1, 2):
+        vdwdrop.set_num_threads(n)
+        d = drop_factory(16, jitter=0.02, seed=1)
+        integ = vdwdrop.Integrator(d)
+        integ.run(200)
+        results.append((d.positions.copy(), d.velocities.copy(), d.density.copy(), d.temperature.copy()))
+    for a, b in zip(*results):
+        assert np.array_equal(a, b)
+
+
+def test_chunked_runs_equal_one_run(drop_factory):
+    a, b = drop_factory(12), drop_factory(12)
+    ia, ib = vdwdrop.Integrator(a), vdwdrop.Integrator(b)
+    ia.run(60)
+    for _ in range(6):
+        ib.run(10)
+    assert np.array_equal(a.positions, b.positions) and ib.step_count == 60
+    assert ib.time == pytest.approx(0.3)
+
+
+def test_predictor_corrector_and_leapfrog_converge_together(drop_factory):
+    # Both schemes are second order: their difference at t = 1 shrinks ~4x when dt halves
+    # (measured 2.1e-5 at dt = 0.005 and 5.2e-6 at dt = 0.0025).
+    diffs = []
+    for dt in (0.005, 0.0025):
+        a, b = drop_factory(12), drop_factory(12)
+        n = int(round(1.0 / dt))
+        vdwdrop.Integrator(a, dt=dt, shepard_every=0).run(n)
+        vdwdrop.Integrator(b, dt=dt, shepard_every=0, scheme="predictor_corrector").run(n)
+        diffs.append(np.abs(a.positions - b.positions).max())
+    assert diffs[0] < 1e-4
+    assert diffs[0] / diffs[1] > 3.0
+
+
+def test_thermostat_and_damping_controls(drop_factory):
+    d = drop_factory(10)
+    integ = vdwdrop.Integrator(d, thermostat=0.3, damping=0.5)
+    integ.run(20)
+    assert np.all(d.temperature == 0.3)
+    integ.thermostat = None
+    integ.damping = 0.0
+    assert integ.thermostat is None and integ.parameters["damping"] == 0.0
+    integ.run(20)
+    assert not np.all(d.temperature == 0.3)
+
+
+def test_refuses_density_at_or_above_one_over_beta():
+    d = vdwdrop.Drop(np.array([[0.0, 0.0], [1.0, 0.0]]), density=[1.0, 2.0])
+    with pytest.raises(ValueError, match="density: particle 1.*1/beta"):
+        vdwdrop.Integrator(d)
+
+
+def test_numerical_failure_names_step_particle_quantity_and_keeps_state():
+    # Two particles driven together at high speed: density passes 1/beta.
+    x = np.array([[-0.6, 0.0], [0.6, 0.0]])
+    d = vdwdrop.Drop(x, velocities=[[40.0, 0], [-40.0, 0]], density=1.9, temperature=0.0)
+    integ = vdwdrop.Integrator(d, alpha=0.0, eta=0.0, zeta=0.0, kappa=0.0, shepard_every=0)
+    with pytest.raises(vdwdrop.NumericalError) as info:
+        integ.run(100)
+    err = info.value
+    assert err.quantity == "density" and err.particle in (0, 1) and err.step >= 1
+    assert f"step {err.step}" in str(err)
+    assert integ.step_count == err.step - 1
+    assert np.all(d.density < 2.0) and np.all(np.isfinite(d.positions))
+
+
+GOOD = dict(dt=0.005, kernel="hyperbolic", h=1.35, H=2.7, alpha=2.0, beta=0.5, k=1.0, xi=2.0, kappa=5.0,
+            eta=1.0, zeta=0.1, shepard_every=20, thermostat=None, damping=0.0, scheme="leapfrog")
+
+
+@pytest.mark.parametrize(
+    "key, value",
+    [("dt", 0.0), ("dt", -1.0), ("dt", np.nan), ("kernel", "gauss"), ("h", 0.0), ("H", 1.0), ("H", -2.0),
+     ("alpha", -1.0), ("beta", 0.0), ("k", 0.0), ("xi", -2.0), ("kappa", -1.0), ("eta", -0.1), ("zeta", -0.1),
+     ("shepard_every", -1), ("thermostat", 0.0), ("thermostat", -0.2), ("damping", -1.0), ("scheme", "rk9"),
+     ("heat_regulariser", 0.0), ("skin", -0.1), ("kgc_none", 0.9)],
+)
+def test_bad_parameter_raises_value_error_naming_it(key, value):
+    kw = dict(GOOD, **{key: value})
+    with pytest.raises(ValueError, match=key if key not in ("kernel",) else "kernel"):
+        vdwdrop.Integrator(vdwdrop.Drop.lattice(3, 3), **kw)
+
+
+def test_parameters_round_trip():
+    integ = vdwdrop.Integrator(vdwdrop.Drop.lattice(3, 3), eta=0.1, thermostat=0.2)
+    p = integ.parameters
+    assert p["eta"] == 0.1 and p["thermostat"] == 0.2 and p["kernel"] == "hyperbolic" and p["kgc"] is True

@@ -1,0 +1,69 @@
+"""Kernel moments, derivative and continuity (physics.md sections 2 and 9)."""
+
+import numpy as np
+import pytest
+
+import vdwdrop
+
+KERNELS = ["hyperbolic", "cubic", "wendland_c2"]
+
+
+def grid_moments(k, n=801):
+    L = k.support
+    c = -L + (np.arange(n) + 0.5) * (2 * L / n)
+    x, y = np.meshgrid(c, c)
+    w = k.w(np.hypot(x, y)) * (2 * L / n) ** 2
+    return w.sum(), (x * w).sum(), (y * w).sum()
+
+
+@pytest.mark.parametrize("name", KERNELS)
+@pytest.mark.parametrize("h", [0.5, 1.35, 2.7])
+def test_zeroth_moment_one_first_moment_zero(name, h):
+    m0, mx, my = grid_moments(vdwdrop.Kernel(name, h))
+    assert m0 == pytest.approx(1.0, abs=1e-4)
+    assert abs(mx) < 1e-10 and abs(my) < 1e-10
+
+
+@pytest.mark.parametrize("name", KERNELS)
+def test_dwdr_is_finite_difference_of_w(name):
+    k = vdwdrop.Kernel(name, 1.35)
+    r = np.linspace(0.01, k.support - 0.01, 500)
+    e = 1e-6
+    np.testing.assert_allclose(k.dwdr(r), (k.w(r + e) - k.w(r - e)) / (2 * e), atol=1e-7)
+
+
+@pytest.mark.parametrize("name", KERNELS)
+def test_continuous_at_one_and_two(name):
+    h = 1.35
+    k = vdwdrop.Kernel(name, h)
+    for R in (1.0, 2.0):
+        r = R * h
+        assert k.w(r - 1e-10) == pytest.approx(k.w(r + 1e-10), abs=1e-8)
+        assert k.dwdr(r - 1e-10) == pytest.approx(k.dwdr(r + 1e-10), abs=1e-8)
+    assert k.w(2 * h) == 0.0 and k.dwdr(2 * h) == 0.0
+
+
+def test_hyperbolic_is_convex_and_cubic_is_not():
+    r = np.linspace(0, 2.7 - 1e-3, 2000)
+    hyp = vdwdrop.Kernel("hyperbolic", 1.35)
+    assert np.all(np.diff(hyp.dwdr(r)) >= -1e-12)  # d2W/dr2 >= 0: repulsion grows on approach
+    cub = vdwdrop.Kernel("cubic", 1.35)
+    assert np.any(np.diff(cub.dwdr(r)) < 0)  # the bell-shaped kernel's force drops near r = 0
+
+
+def test_scalar_and_array_and_properties():
+    k = vdwdrop.Kernel("hyperbolic", 1.35)
+    assert isinstance(k.w(0.3), float)
+    assert k.w(np.zeros((3, 2))).shape == (3, 2)
+    assert k.support == 2.7 and k.h == 1.35 and k.name == "hyperbolic"
+    assert k.w(0.0) == pytest.approx(6 / (3 * np.pi * 1.35**2))
+    assert vdwdrop.Kernel("cubic_spline", 1.0).name == "cubic"
+
+
+def test_bad_kernel_arguments_raise_value_error():
+    with pytest.raises(ValueError, match="unknown kernel 'gauss'.*allowed"):
+        vdwdrop.Kernel("gauss", 1.0)
+    with pytest.raises(ValueError, match="h must be"):
+        vdwdrop.Kernel("cubic", 0.0)
+    with pytest.raises(ValueError, match="h must be"):
+        vdwdrop.Kernel("cubic", -2.0)
