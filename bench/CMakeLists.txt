@@ -1,8 +1,8 @@
-# Standalone C++ bench; links Debian's HDF5 (the only place C++ writes HDF5).
+# Standalone C++ bench. Debian's HDF5 C library is linked here only (the run-file writer), never
+# into the Python extension, whose h5py wheel carries its own libhdf5.
 add_executable(vdwdrop-bench bench_drop.cc)
 target_link_libraries(vdwdrop-bench PRIVATE vdwdrop_core)
-find_package(HDF5 COMPONENTS C)
-if(HDF5_FOUND)
-  target_link_libraries(vdwdrop-bench PRIVATE HDF5::HDF5)
-  target_compile_definitions(vdwdrop-bench PRIVATE VDWDROP_HAVE_HDF5=1)
-endif()
+find_package(HDF5 REQUIRED COMPONENTS C)
+add_library(vdwdrop_h5 STATIC ${PROJECT_SOURCE_DIR}/cpp/vdwdrop/H5Writer.cc)
+target_link_libraries(vdwdrop_h5 PUBLIC vdwdrop_core HDF5::HDF5)
+target_link_libraries(vdwdrop-bench PRIVATE vdwdrop_h5)

@@ -3,6 +3,7 @@
 //! on an equilibrium-like lattice disc and prints one JSON line.
 #include "vdwdrop/BuildInfo.h"
 #include "vdwdrop/CellList.h"
+#include "vdwdrop/H5Writer.h"
 #include "vdwdrop/Integrator.h"
 #include "vdwdrop/Kernel.h"
 #include "vdwdrop/Threads.h"
@@ -15,6 +16,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -30,14 +32,21 @@ struct Options {
     Index steps = 200;
     int repetitions = 20;
     std::string kernel = "hyperbolic";
+    std::string output;       // run file to write (empty: timing only)
+    Real aspect_ratio = 4.0;  // shear of the written run
+    Index sample_every = 20;  // steps between time-series samples
+    Index frame_every = 1000; // steps between frames
 };
 
 [[noreturn]] void usage(int code)
 {
     std::printf(
         "usage: vdwdrop-bench [--particles N] [--threads N] [--steps K] [--repetitions R] [--kernel NAME]\n"
+        "                     [--output RUN.h5 [--aspect-ratio L] [--sample-every S] [--frame-every F]]\n"
         "Times neighbour build, density summation (h and H), a bare distance+dW/dr sweep and K full\n"
-        "integrator steps of an N-particle lattice disc at the liquid density; prints one JSON line.\n");
+        "integrator steps of an N-particle lattice disc at the liquid density; prints one JSON line.\n"
+        "With --output, also shears the disc to aspect ratio L, runs K steps and writes the run file\n"
+        "(schema vdwdrop-run/1, as `vdwdrop run` writes) with samples every S and frames every F steps.\n");
     std::exit(code);
 }
 
@@ -68,6 +77,17 @@ Options parse(int argc, char** argv)
         else if (f == "--steps") o.steps = parse_long("--steps", v, 0);
         else if (f == "--repetitions") o.repetitions = int(parse_long("--repetitions", v, 1));
         else if (f == "--kernel") o.kernel = v;
+        else if (f == "--output") o.output = v;
+        else if (f == "--aspect-ratio") {
+            char* end = nullptr;
+            o.aspect_ratio = std::strtod(v, &end);
+            if (!end || *end || !(o.aspect_ratio > 0)) {
+                std::fprintf(stderr, "vdwdrop-bench: --aspect-ratio needs a number > 0, got '%s'\n", v);
+                std::exit(2);
+            }
+        }
+        else if (f == "--sample-every") o.sample_every = parse_long("--sample-every", v, 1);
+        else if (f == "--frame-every") o.frame_every = parse_long("--frame-every", v, 1);
         else {
             std::fprintf(stderr, "vdwdrop-bench: unknown option %s\n", f.c_str());
             usage(2);
@@ -102,6 +122,82 @@ double best_of(int reps, const std::function<void()>& f)
         best = std::min(best, omp_get_wtime() - t0);
     }
     return best;
+}
+
+std::map<std::string, double> sample(const Integrator& integ, const Drop& d, Real interior_radius)
+{
+    const Index n = d.size();
+    const VectorX& m = d.mass();
+    const Vec2 c = d.centre_of_mass();
+    Real mt = m.sum(), Ixx = 0, Iyy = 0, Ixy = 0, px = 0, py = 0, L = 0, T = 0, rho_in = 0;
+    Index n_in = 0;
+    for (Index i = 0; i < n; ++i) {
+        const Real dx = d.positions()(i, 0) - c[0], dy = d.positions()(i, 1) - c[1];
+        Ixx += m[i] * dx * dx;
+        Iyy += m[i] * dy * dy;
+        Ixy += m[i] * dx * dy;
+        px += m[i] * d.velocities()(i, 0);
+        py += m[i] * d.velocities()(i, 1);
+        L += m[i] * (dx * d.velocities()(i, 1) - dy * d.velocities()(i, 0));
+        T += m[i] * d.temperature()[i];
+        if (dx * dx + dy * dy < interior_radius * interior_radius) {
+            rho_in += d.density()[i];
+            ++n_in;
+        }
+    }
+    const Real mean = 0.5 * (Ixx + Iyy), gap = std::sqrt(0.25 * (Ixx - Iyy) * (Ixx - Iyy) + Ixy * Ixy);
+    const Energy e = integ.energy();
+    return {{"time", integ.time()}, {"step", double(integ.step_count())},
+            {"aspect_ratio_fixed", std::sqrt(Iyy / Ixx)}, {"aspect_ratio_principal", std::sqrt((mean + gap) / (mean - gap))},
+            {"com_x", c[0]}, {"com_y", c[1]}, {"kinetic", e.kinetic}, {"thermal", e.thermal},
+            {"cohesive", e.cohesive}, {"total_energy", e.total}, {"temperature", T / mt},
+            {"interior_density", n_in ? rho_in / double(n_in) : std::nan("")},
+            {"momentum_x", px}, {"momentum_y", py}, {"angular_momentum", L}};
+}
+
+//! The C++-only run: shear the disc, integrate, write the run file.
+void write_run(const Options& o, Drop drop, Real density)
+{
+    Parameters p;
+    p.kernel = o.kernel;
+    const Index n = drop.size();
+    const Real R = std::sqrt(drop.mass().sum() / (3.14159265358979323846 * density));
+    const BuildInfo b = build_info();
+    char json[2048];
+    std::snprintf(json, sizeof json,
+                  "{\"model\": {\"kernel\": \"%s\", \"h\": %.17g, \"H\": %.17g, \"alpha\": %.17g, \"beta\": %.17g, "
+                  "\"k\": %.17g, \"xi\": %.17g, \"kappa\": %.17g, \"eta\": %.17g, \"zeta\": %.17g, \"kgc\": true, "
+                  "\"shepard_every\": %d, \"dt\": %.17g}, \"drop\": {\"particles\": %lld}, "
+                  "\"experiment\": {\"aspect_ratio\": %.17g, \"t_end\": %.17g, \"sample_every\": %lld}}",
+                  p.kernel.c_str(), p.h, p.H, p.alpha, p.beta, p.k, p.xi, p.kappa, p.eta, p.zeta, p.shepard_every, p.dt,
+                  (long long)n, o.aspect_ratio, double(o.steps) * p.dt, (long long)o.sample_every);
+    char toml[2048];
+    std::snprintf(toml, sizeof toml,
+                  "[model]\nkernel = \"%s\"\nh = %.17g\nH = %.17g\neta = %.17g\ndt = %.17g\n\n"
+                  "[experiment]\naspect_ratio = %.17g\nt_end = %.17g\n",
+                  p.kernel.c_str(), p.h, p.H, p.eta, p.dt, o.aspect_ratio, double(o.steps) * p.dt);
+    H5Writer w(o.output, {{"vdwdrop_version", b.version}, {"compiler", b.compiler}, {"flags", b.flags},
+                          {"git_commit", ""}, {"config_json", json}, {"config_toml", toml}},
+               get_num_threads(), n);
+    w.write_equilibrium(drop, {{"time", 0.0}, {"interior_density", density}, {"radius", R}});
+    drop.deform(o.aspect_ratio);
+    Integrator integ(drop, p);
+    w.append_sample(sample(integ, drop, 0.5 * R));
+    w.append_frame(integ.time(), drop);
+    std::string status = "completed";
+    try {
+        while (integ.step_count() < o.steps) {
+            const Index chunk = std::min(o.sample_every - integ.step_count() % o.sample_every, o.steps - integ.step_count());
+            integ.run(chunk);
+            w.append_sample(sample(integ, drop, 0.5 * R));
+            if (integ.step_count() % o.frame_every == 0 || integ.step_count() == o.steps) w.append_frame(integ.time(), drop);
+        }
+    } catch (const NumericalError& e) {
+        status = std::string("failed: ") + e.what();
+        w.close(status);
+        throw;
+    }
+    w.close(status);
 }
 
 } // namespace
@@ -201,6 +297,10 @@ int main(int argc, char** argv)
                     t_steps > 0 ? ph.density / t_steps : 0.0, t_steps > 0 ? ph.force / t_steps : 0.0,
                     t_steps > 0 ? ph.integration / t_steps : 0.0, (long long)integ.list_rebuilds(), b.version.c_str(), b.compiler.c_str(),
                     b.flags.c_str(), sink + rho.sum());
+        if (!o.output.empty()) {
+            write_run(o, lattice_disc(o.particles, 1.894427), 1.894427);
+            std::fprintf(stderr, "vdwdrop-bench: wrote %s\n", o.output.c_str());
+        }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "vdwdrop-bench: %s\n", e.what());
         return 2;

@@ -17,6 +17,8 @@ from ._core import (
     set_num_threads,
 )
 from .parallel import NumThreads
+from . import analysis, config, experiment, io, theory  # noqa: E402
+from .experiment import equilibrate, oscillate  # noqa: E402
 
 __all__ = [
     "Drop",
@@ -24,6 +26,13 @@ __all__ = [
     "Kernel",
     "NumericalError",
     "NumThreads",
+    "analysis",
+    "config",
+    "equilibrate",
+    "experiment",
+    "io",
+    "oscillate",
+    "theory",
     "__version__",
     "build_info",
     "get_num_threads",

@@ -1,0 +1,162 @@
+"""Shape, energy and oscillation analysis of drop runs (pure numpy/scipy).
+
+Aspect ratios follow physics.md section 7.4: from the second moments about the centre of mass,
+``lambda_fixed = sqrt(I_yy / I_xx)`` (crosses 1 when the drop turns oblate) and
+``lambda_principal = sqrt(I_max / I_min)`` (always >= 1).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import optimize
+
+from . import theory
+
+__all__ = [
+    "centre_of_mass", "second_moments", "aspect_ratio_fixed", "aspect_ratio_principal",
+    "equivalent_radius", "interior_mask", "roundness", "fit_oscillation", "damped_cosine",
+    "surface_tension_laplace", "reynolds_number", "linear_theory",
+]
+
+
+def centre_of_mass(x, m=None):
+    """Mass-weighted centre of mass of (N, 2) positions."""
+    x = np.asarray(x, dtype=float)
+    m = np.ones(len(x)) if m is None else np.asarray(m, dtype=float)
+    return (m[:, None] * x).sum(axis=0) / m.sum()
+
+
+def second_moments(x, m=None):
+    """I_kl = sum m (x_k - c_k)(x_l - c_l) / sum m about the centre of mass, shape (2, 2)."""
+    x = np.asarray(x, dtype=float)
+    m = np.ones(len(x)) if m is None else np.asarray(m, dtype=float)
+    d = x - centre_of_mass(x, m)
+    return (m[:, None, None] * d[:, :, None] * d[:, None, :]).sum(axis=0) / m.sum()
+
+
+def aspect_ratio_fixed(x, m=None):
+    """lambda = sqrt(I_yy / I_xx): > 1 prolate along y, < 1 oblate."""
+    I = second_moments(x, m)
+    return math.sqrt(I[1, 1] / I[0, 0])
+
+
+def aspect_ratio_principal(x, m=None):
+    """lambda = sqrt(I_max / I_min) from the eigenvalues of the inertia tensor (>= 1)."""
+    ev = np.linalg.eigvalsh(second_moments(x, m))
+    return math.sqrt(ev[1] / ev[0])
+
+
+def equivalent_radius(total_mass, density):
+    """R = (M / (pi rho))^(1/2): the radius of a uniform disc of that mass and density."""
+    return math.sqrt(total_mass / (math.pi * density))
+
+
+def interior_mask(x, radius):
+    """Particles within ``radius`` of the centre of mass."""
+    x = np.asarray(x, dtype=float)
+    return np.linalg.norm(x - centre_of_mass(x), axis=1) < radius
+
+
+def roundness(x, sectors=16):
+    """Relative spread (std / mean) of the boundary radius over angular sectors; 0 for a circle."""
+    d = np.asarray(x, dtype=float) - centre_of_mass(x)
+    r = np.hypot(d[:, 0], d[:, 1])
+    s = np.floor((np.arctan2(d[:, 1], d[:, 0]) + np.pi) / (2 * np.pi) * sectors).astype(int) % sectors
+    edge = np.array([r[s == k].max() if np.any(s == k) else 0.0 for k in range(sectors)])
+    return float(edge.std() / edge.mean())
+
+
+def damped_cosine(t, amplitude, damping, omega, phase, offset):
+    """A exp(-gamma t) cos(omega t + phi) + c."""
+    return amplitude * np.exp(-damping * t) * np.cos(omega * t + phase) + offset
+
+
+def _initial_guess(t, y):
+    c = float(np.mean(y[len(y) * 3 // 4:]))
+    z = y - c
+    crossings = t[1:][np.sign(z[1:]) != np.sign(z[:-1])]
+    if len(crossings) < 2:
+        raise ValueError("the signal crosses its mean fewer than twice: no oscillation to fit")
+    period = 2.0 * float(np.mean(np.diff(crossings)))
+    # extrema between crossings give the decay
+    edges = np.concatenate([[t[0]], crossings, [t[-1]]])
+    peaks = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        sel = (t >= a) & (t <= b)
+        if sel.sum() > 2:
+            k = np.argmax(np.abs(z[sel]))
+            peaks.append((t[sel][k], abs(z[sel][k])))
+    gamma = 0.0
+    if len(peaks) >= 2:
+        tp, ap = np.array(peaks).T
+        good = ap > 0
+        if good.sum() >= 2:
+            gamma = max(0.0, -np.polyfit(tp[good], np.log(ap[good]), 1)[0])
+    A = float(z[0]) if abs(z[0]) > 0 else float(np.max(np.abs(z)))
+    return [A, gamma, 2 * math.pi / period, 0.0, c]
+
+
+def fit_oscillation(t, aspect_ratio):
+    """Fit ln lambda(t) = A exp(-gamma t) cos(omega t + phi) + c (physics.md section 8).
+
+    Returns a dict: period 2 pi / omega, damping gamma, amplitude A, omega, phase, offset, each
+    with its one-sigma uncertainty ``<name>_err`` from the fit covariance, and the rms residual.
+    Raises ValueError when the signal does not oscillate.
+    """
+    t = np.asarray(t, dtype=float)
+    lam = np.asarray(aspect_ratio, dtype=float)
+    if t.shape != lam.shape or t.ndim != 1 or len(t) < 10:
+        raise ValueError("fit_oscillation needs matching 1D arrays of at least 10 samples")
+    if np.any(~np.isfinite(lam)) or np.any(lam <= 0):
+        raise ValueError("aspect ratios must be finite and > 0")
+    y = np.log(lam)
+    p0 = _initial_guess(t, y)
+    lower = [-np.inf, -1.0, 0.0, -np.inf, -np.inf]
+    upper = [np.inf, np.inf, np.inf, np.inf, np.inf]
+    popt, pcov = optimize.curve_fit(damped_cosine, t, y, p0=p0, bounds=(lower, upper), maxfev=20000)
+    A, g, w, phi, c = popt
+    if A < 0:  # canonical sign: A > 0, phase in (-pi, pi]
+        A, phi = -A, phi + math.pi
+    phi = (phi + math.pi) % (2 * math.pi) - math.pi
+    err = np.sqrt(np.abs(np.diag(pcov)))
+    resid = y - damped_cosine(t, *popt)
+    rms = float(np.sqrt(np.mean(resid**2)))
+    if 2 * math.pi / w > t[-1] - t[0] or A < 3 * rms:
+        raise ValueError(f"no resolved oscillation: fitted period {2 * math.pi / w:.3g} over a span of "
+                         f"{t[-1] - t[0]:.3g}, amplitude {A:.3g} against residual {rms:.3g}")
+    out = {
+        "period": 2 * math.pi / w, "period_err": 2 * math.pi / w**2 * err[2],
+        "damping": g, "damping_err": err[1],
+        "amplitude": A, "amplitude_err": err[0],
+        "omega": w, "omega_err": err[2],
+        "phase": phi, "phase_err": err[3],
+        "offset": c, "offset_err": err[4],
+        "rms_residual": rms,
+    }
+    return {k: float(v) for k, v in out.items()}
+
+
+def surface_tension_laplace(interior_pressure, radius, outside_pressure=0.0):
+    """Single-drop Laplace estimate sigma = (p_in - p_out) R in 2D. A poor estimate alone (p_in is a
+    small difference of large terms); a fit over drop sizes is better (physics.md section 7)."""
+    return (interior_pressure - outside_pressure) * radius
+
+
+def reynolds_number(density, sigma, radius, eta):
+    """Re = (rho sigma R)^(1/2) / eta."""
+    if eta <= 0 or sigma <= 0:
+        return math.inf if eta <= 0 else math.nan
+    return math.sqrt(density * sigma * radius) / eta
+
+
+def linear_theory(sigma, density, radius, eta):
+    """Rayleigh frequency, viscous damping and damped period of the n = 2 mode (physics.md 8)."""
+    if sigma <= 0:
+        return {"omega2": math.nan, "gamma2": math.nan, "period": math.nan}
+    return {
+        "omega2": theory.rayleigh_frequency(sigma, density, radius),
+        "gamma2": theory.viscous_damping(eta, density, radius),
+        "period": theory.linear_period(sigma, density, radius, eta),
+    }

@@ -1,0 +1,136 @@
+"""The vdwdrop command line: run, analyze, plot, info, config."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+
+__all__ = ["main"]
+
+
+def _cmd_run(args):
+    from .config import load_config
+    from .runner import run_experiment
+
+    cfg = load_config(args.config, args.set or [])
+    if args.threads is not None:
+        cfg["output"]["threads"] = args.threads
+    out = run_experiment(cfg, args.output, progress=not args.quiet, log=(lambda *a: None) if args.quiet else print)
+    print(out["summary"])
+    print(f"wrote: {', '.join(out['files'])}")
+    return 0
+
+
+def _cmd_analyze(args):
+    from .io import RunFile
+    from .runner import analyze_run, summary_text
+
+    res = analyze_run(args.file, write=not args.no_write)
+    print(summary_text(res, RunFile(args.file)))
+    return 0
+
+
+def _cmd_plot(args):
+    from .io import RunFile
+    from .plots import animate, plot_all
+
+    files = plot_all(args.file, args.output)
+    if args.animate:
+        base = os.path.join(args.output, os.path.splitext(os.path.basename(args.file))[0]) if args.output else None
+        files.append(animate(RunFile(args.file), base, field=args.field))
+    print("wrote: " + ", ".join(files))
+    return 0
+
+
+def _cmd_info(args):
+    from .io import RunFile
+
+    run = RunFile(args.file)
+    a = run.attrs
+    ts = run.timeseries
+    print(f"{run.path}: {a.get('schema')} written by vdwdrop {a.get('vdwdrop_version')} ({a.get('writer', 'python')})")
+    print(f"  status {a.get('status')}, started {a.get('started')}, finished {a.get('finished') or '-'}")
+    print(f"  git {a.get('git_commit') or 'unknown'}, {a.get('compiler')}, threads {a.get('threads')}")
+    print(f"  flags {a.get('flags')}")
+    n = run.frames['positions'].shape[1] if run.n_frames else (len(run.equilibrium.get('mass', [])) or '?')
+    t = ts.get("time", [])
+    print(f"  particles {n}, samples {len(t)}" + (f" (t = {t[0]:.3g} .. {t[-1]:.3g})" if len(t) else ""))
+    print(f"  frames {run.n_frames}, timeseries: {', '.join(sorted(ts))}")
+    if run.analysis:
+        shown = {k: v for k, v in run.analysis.items() if isinstance(v, (int, float)) and math.isfinite(v)}
+        print("  analysis: " + ", ".join(f"{k}={v:.4g}" for k, v in sorted(shown.items())))
+    return 0
+
+
+def _cmd_config(args):
+    from .config import config_markdown, default_config, load_config, to_toml
+
+    if args.markdown:
+        print(config_markdown())
+    else:
+        cfg = load_config(args.config, args.set or []) if (args.config or args.set) else default_config()
+        print(to_toml(cfg), end="")
+    return 0
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog="vdwdrop", description="Modified SPH simulation of oscillating 2D van der Waals drops.")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    r = sub.add_parser("run", help="equilibrate, shear and oscillate a drop; write HDF5, XDMF, plots and a summary",
+                       description="Run the drop experiment. Defaults are the paper's flagship case "
+                                   "(hyperbolic kernel, lambda = 4, eta = 1, 2500 particles, t = 400).")
+    r.add_argument("config", nargs="?", help="TOML configuration (see `vdwdrop config` and docs/config.md)")
+    r.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one key, e.g. model.eta=0.1 (repeatable)")
+    r.add_argument("-o", "--output", default="out", help="output directory (default: out)")
+    r.add_argument("--threads", type=int, help="OpenMP threads")
+    r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=_cmd_run)
+
+    a = sub.add_parser("analyze", help="fit lambda(t) of a run file and print the summary")
+    a.add_argument("file", help="RUN.h5")
+    a.add_argument("--no-write", action="store_true", help="do not store the results in the file")
+    a.set_defaults(func=_cmd_analyze)
+
+    pl = sub.add_parser("plot", help="drop shapes, lambda(t) with its fit and the energy budget as PNG")
+    pl.add_argument("file", help="RUN.h5")
+    pl.add_argument("-o", "--output", help="directory for the figures (default: beside the file)")
+    pl.add_argument("--animate", action="store_true", help="also write an animation (MP4 with ffmpeg, else GIF)")
+    pl.add_argument("--field", default="temperature", choices=["temperature", "density", "speed"],
+                    help="particle colour in the animation")
+    pl.set_defaults(func=_cmd_plot)
+
+    i = sub.add_parser("info", help="what a run file holds and how it was made")
+    i.add_argument("file", help="RUN.h5")
+    i.set_defaults(func=_cmd_info)
+
+    c = sub.add_parser("config", help="print the resolved configuration as TOML (or the reference as Markdown)")
+    c.add_argument("config", nargs="?")
+    c.add_argument("--set", action="append", metavar="KEY=VALUE")
+    c.add_argument("--markdown", action="store_true", help="print docs/config.md")
+    c.set_defaults(func=_cmd_config)
+    return p
+
+
+def main(argv=None) -> int:
+    from ._core import NumericalError
+    from .config import ConfigError
+    from .io import RunFileError
+
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (ConfigError, RunFileError) as err:
+        print(f"vdwdrop {args.command}: error: {err}", file=sys.stderr)
+        return 2
+    except ValueError as err:
+        print(f"vdwdrop {args.command}: error: {err}", file=sys.stderr)
+        return 2
+    except NumericalError as err:
+        print(f"vdwdrop {args.command}: numerical failure: {err}", file=sys.stderr)
+        return 3
+    except KeyboardInterrupt:
+        print(f"vdwdrop {args.command}: interrupted", file=sys.stderr)
+        return 130

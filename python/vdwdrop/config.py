@@ -1,0 +1,266 @@
+"""Run configuration: one table of every key, its type, default, unit, range and meaning.
+
+The same table validates configurations, fills defaults and generates ``docs/config.md``, so the
+documentation cannot drift from the code. Defaults are the paper's flagship case (hyperbolic
+kernel, lambda = 4, eta = 1, 2500 particles, to t = 400).
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import json
+import math
+import sys
+from dataclasses import dataclass
+from typing import Any, Callable, Optional
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+__all__ = ["Option", "OPTIONS", "ConfigError", "default_config", "load_config", "apply_overrides",
+           "validate_config", "to_toml", "config_markdown", "integrator_kwargs"]
+
+
+class ConfigError(ValueError):
+    """A configuration key or value that is not allowed; the message names the key."""
+
+
+@dataclass(frozen=True)
+class Option:
+    key: str  # "section.name"
+    type: type
+    default: Any
+    unit: str
+    doc: str
+    allowed: str = ""  # human description of the range
+    check: Optional[Callable[[Any], bool]] = None
+    choices: tuple = ()
+    nullable: bool = False
+
+
+def _pos(v):
+    return v > 0 and math.isfinite(v)
+
+
+def _nonneg(v):
+    return v >= 0 and math.isfinite(v)
+
+
+def _frac(v):
+    return 0 <= v <= 1
+
+
+OPTIONS: list[Option] = [
+    # model: every parameter of the SPH scheme (physics.md sections 1-6)
+    Option("model.kernel", str, "hyperbolic", "-", "Smoothing kernel for both h and H.", choices=("hyperbolic", "cubic", "wendland_c2")),
+    Option("model.h", float, 1.35, "length", "Short smoothing length (support 2h); the paper's 1.8 d0.", "> 0", _pos),
+    Option("model.H", float, 2.7, "length", "Long (cohesive) smoothing length (support 2H); the paper's 2h.", ">= h", _pos),
+    Option("model.alpha", float, 2.0, "energy length^2 / mass^2", "vdW attraction a.", ">= 0", _nonneg),
+    Option("model.beta", float, 0.5, "length^2 / mass", "vdW excluded volume b; densities stay below 1/b.", "> 0", _pos),
+    Option("model.k", float, 1.0, "energy / (mass temperature)", "Boltzmann constant per unit mass.", "> 0", _pos),
+    Option("model.xi", float, 2.0, "-", "Degrees of freedom; eps = (xi k / 2) T.", "> 0", _pos),
+    Option("model.kappa", float, 5.0, "reduced", "Heat conductivity.", ">= 0", _nonneg),
+    Option("model.eta", float, 1.0, "reduced", "Shear viscosity (1: the paper's 'Re ~ 6'; 0.1: 'Re ~ 60').", ">= 0", _nonneg),
+    Option("model.zeta", float, 0.1, "reduced", "Bulk viscosity.", ">= 0", _nonneg),
+    Option("model.kgc", bool, True, "-", "Kernel gradient correction on the short-range terms."),
+    Option("model.kgc_none", float, 0.5, "-", "KGC blend: no correction where the smaller eigenvalue of A_i is below this.", "in [0, kgc_full)", _nonneg),
+    Option("model.kgc_full", float, 0.75, "-", "KGC blend: full correction where the smaller eigenvalue of A_i is above this.", "> kgc_none", _pos),
+    Option("model.shepard_every", int, 20, "steps", "Shepard density filter period (0 = off).", ">= 0", lambda v: v >= 0),
+    Option("model.scheme", str, "leapfrog", "-", "Time integration scheme.", choices=("leapfrog", "predictor_corrector")),
+    Option("model.dt", float, 0.005, "time", "Time step.", "> 0, below the stability limits", _pos),
+    Option("model.heat_regulariser", float, 0.01, "-", "eps in the heat-conduction denominator r^2 + eps h^2.", "> 0", _pos),
+    Option("model.skin", float, 0.4, "length", "Verlet-list skin (speed only).", ">= 0", _nonneg),
+    # drop: the initial lattice
+    Option("drop.nx", int, 50, "particles", "Lattice columns.", ">= 2", lambda v: v >= 2),
+    Option("drop.ny", int, 50, "particles", "Lattice rows.", ">= 2", lambda v: v >= 2),
+    Option("drop.spacing", float, 0.75, "length", "Lattice spacing d0.", "> 0", _pos),
+    Option("drop.temperature", float, 0.2, "temperature", "Initial and equilibration temperature T0.", "> 0", _pos),
+    Option("drop.mass", float, 1.0, "mass", "Particle mass.", "> 0", _pos),
+    # equilibrate: lattice -> quasi-equilibrium circular drop (physics.md section 7.1)
+    Option("equilibrate.damping_strong", float, 1.0, "1/time", "Velocity damping rate through the first collapse.", ">= 0", _nonneg),
+    Option("equilibrate.t_strong", float, 10.0, "time", "Duration of the strong damping.", ">= 0", _nonneg),
+    Option("equilibrate.damping_weak", float, 0.1, "1/time", "Velocity damping rate afterwards.", ">= 0", _nonneg),
+    Option("equilibrate.kgc", bool, False, "-", "KGC while equilibrating (off: with the thermostat on, KGC feeds a slow shape instability; docs/validation.md)."),
+    Option("equilibrate.t_min", float, 50.0, "time", "Earliest time the settled test may stop equilibration.", ">= 0", _nonneg),
+    Option("equilibrate.t_max", float, 300.0, "time", "Equilibration stops here even if not settled (with a warning).", "> 0", _pos),
+    Option("equilibrate.check_every", float, 10.0, "time", "Interval between settled tests.", "> 0", _pos),
+    Option("equilibrate.kinetic_per_particle", float, 2e-5, "energy", "Settled when kinetic energy per particle is below this ...", "> 0", _pos),
+    Option("equilibrate.roundness", float, 0.005, "-", "... and the boundary radius varies by less than this fraction.", "> 0", _pos),
+    Option("equilibrate.cache", bool, True, "-", "Reuse an equilibrium drop cached for the same parameters."),
+    Option("equilibrate.cache_dir", str, "", "-", "Cache directory ('' = $VDWDROP_CACHE or ~/.cache/vdwdrop)."),
+    # experiment: shear and free oscillation (physics.md sections 7.2-7.4)
+    Option("experiment.aspect_ratio", float, 4.0, "-", "Initial aspect ratio lambda = a/b = (1 + e)^2 of the pure shear.", "> 0", _pos),
+    Option("experiment.t_end", float, 400.0, "time", "Duration of the free oscillation.", "> 0", _pos),
+    Option("experiment.sample_every", int, 20, "steps", "Time-series sampling interval.", ">= 1", lambda v: v >= 1),
+    Option("experiment.frame_every", float, 5.0, "time", "Particle-frame interval (0 = first and last only).", ">= 0", _nonneg),
+    Option("experiment.shape_times", list, [0.0, 15.0, 50.0, 80.0, 120.0, 200.0, 300.0, 400.0], "time", "Times of the drop-shape plot (as the paper's Fig. 3)."),
+    Option("experiment.interior_radius", float, 0.5, "-", "Interior = particles within this fraction of the equivalent radius of the centre.", "in (0, 1]", lambda v: 0 < v <= 1),
+    # output
+    Option("output.name", str, "run", "-", "Base name of the HDF5, XDMF and plot files."),
+    Option("output.plots", bool, True, "-", "Write the PNG plots after the run."),
+    Option("output.xdmf", bool, True, "-", "Write an XDMF file so ParaView opens the frames."),
+    Option("output.threads", int, 0, "-", "OpenMP threads (0 = the default).", ">= 0", lambda v: v >= 0),
+]
+
+_BY_KEY = {o.key: o for o in OPTIONS}
+
+
+def default_config() -> dict:
+    """Nested dict of every section and key with its default."""
+    cfg: dict = {}
+    for o in OPTIONS:
+        sec, name = o.key.split(".")
+        cfg.setdefault(sec, {})[name] = copy.deepcopy(o.default)
+    return cfg
+
+
+def _suggest(key: str) -> str:
+    close = difflib.get_close_matches(key, list(_BY_KEY), n=1, cutoff=0.5)
+    if not close:
+        name = key.split(".")[-1]
+        close = [k for k in _BY_KEY if k.split(".")[-1] == name][:1]
+    return f"; did you mean '{close[0]}'?" if close else ""
+
+
+def _coerce(o: Option, value):
+    if o.type is bool:
+        if isinstance(value, bool):
+            return value
+        raise ConfigError(f"'{o.key}' must be true or false, got {value!r}")
+    if o.type is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            if isinstance(value, float) and value.is_integer():
+                return int(value)
+            raise ConfigError(f"'{o.key}' must be an integer, got {value!r}")
+        return value
+    if o.type is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"'{o.key}' must be a number, got {value!r}")
+        return float(value)
+    if o.type is list:
+        if not isinstance(value, list) or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+            raise ConfigError(f"'{o.key}' must be a list of numbers, got {value!r}")
+        return [float(v) for v in value]
+    if not isinstance(value, str):
+        raise ConfigError(f"'{o.key}' must be a string, got {value!r}")
+    return value
+
+
+def validate_config(cfg: dict) -> dict:
+    """Check every key and value; returns a new, complete, coerced config. Raises ConfigError."""
+    out = default_config()
+    if not isinstance(cfg, dict):
+        raise ConfigError("a configuration must be a table of sections")
+    for sec, table in cfg.items():
+        if not isinstance(table, dict):
+            raise ConfigError(f"unknown key '{sec}'{_suggest(sec)}" if sec not in out else f"'{sec}' must be a table")
+        for name, value in table.items():
+            key = f"{sec}.{name}"
+            o = _BY_KEY.get(key)
+            if o is None:
+                raise ConfigError(f"unknown key '{key}'{_suggest(key)}")
+            v = _coerce(o, value)
+            if o.choices and v not in o.choices:
+                raise ConfigError(f"'{key}' = {v!r} is not allowed; choose one of {', '.join(map(repr, o.choices))}")
+            if o.check is not None and not o.check(v):
+                raise ConfigError(f"'{key}' = {v!r} is not allowed; it must be {o.allowed}")
+            out[sec][name] = v
+    m = out["model"]
+    if m["H"] < m["h"]:
+        raise ConfigError(f"'model.H' = {m['H']} is not allowed; it must be >= model.h = {m['h']}")
+    if not m["kgc_none"] < m["kgc_full"]:
+        raise ConfigError("'model.kgc_none' must be smaller than 'model.kgc_full'")
+    b = m["beta"]
+    d = out["drop"]
+    if d["mass"] / d["spacing"] ** 2 >= 1.0 / b:
+        raise ConfigError(f"'drop.spacing' = {d['spacing']} packs the lattice at density mass/spacing^2 >= 1/beta = {1 / b}")
+    for t in out["experiment"]["shape_times"]:
+        if t < 0:
+            raise ConfigError(f"'experiment.shape_times' must hold times >= 0, got {t}")
+    return out
+
+
+def _parse_value(text: str):
+    """A --set value in TOML syntax, with bare words taken as strings."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def apply_overrides(cfg: dict, overrides: list[str]) -> dict:
+    """Apply ``key=value`` overrides (``model.eta=0.1``, ``experiment.shape_times=[0, 10]``)."""
+    cfg = copy.deepcopy(cfg)
+    for item in overrides:
+        if "=" not in item:
+            raise ConfigError(f"--set needs key=value, got {item!r}")
+        key, text = item.split("=", 1)
+        key = key.strip()
+        if key not in _BY_KEY:
+            raise ConfigError(f"unknown key '{key}'{_suggest(key)}")
+        sec, name = key.split(".")
+        cfg.setdefault(sec, {})[name] = _parse_value(text.strip())
+    return cfg
+
+
+def load_config(path=None, overrides=()) -> dict:
+    """Defaults, then the TOML file at ``path`` (if any), then the overrides; validated."""
+    cfg: dict = {}
+    if path is not None:
+        try:
+            with open(path, "rb") as f:
+                cfg = tomllib.load(f)
+        except tomllib.TOMLDecodeError as err:
+            raise ConfigError(f"{path}: not valid TOML: {err}") from None
+        except OSError as err:
+            raise ConfigError(f"cannot read config {path}: {err.strerror}") from None
+    return validate_config(apply_overrides(cfg, list(overrides)))
+
+
+def _toml_value(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    return repr(v)
+
+
+def to_toml(cfg: dict) -> str:
+    """The config as TOML text (round-trips through load_config)."""
+    lines = []
+    for sec, table in cfg.items():
+        lines.append(f"[{sec}]")
+        for name, v in table.items():
+            lines.append(f"{name} = {_toml_value(v)}")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def config_markdown() -> str:
+    """docs/config.md, generated from OPTIONS."""
+    out = ["# Configuration reference", "",
+           "Generated from `vdwdrop.config.OPTIONS` by `vdwdrop config --markdown`; the same table validates",
+           "every run. A TOML file holds any subset of these keys by section; `--set key=value` overrides one.",
+           "Units are reduced (m = 1, k = 1, d0 = 0.75).", ""]
+    section = None
+    for o in OPTIONS:
+        sec = o.key.split(".")[0]
+        if sec != section:
+            section = sec
+            out += [f"## [{sec}]", "", "| key | default | unit | allowed | meaning |", "|---|---|---|---|---|"]
+        allowed = o.allowed or (", ".join(o.choices) if o.choices else ("true/false" if o.type is bool else "any"))
+        out.append(f"| `{o.key}` | `{_toml_value(o.default)}` | {o.unit} | {allowed} | {o.doc} |")
+        nxt = OPTIONS.index(o) + 1
+        if nxt == len(OPTIONS) or OPTIONS[nxt].key.split(".")[0] != sec:
+            out.append("")
+    return "\n".join(out)
+
+
+def integrator_kwargs(cfg: dict) -> dict:
+    """Keyword arguments of vdwdrop.Integrator from the [model] section."""
+    return dict(cfg["model"])

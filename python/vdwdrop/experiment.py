@@ -1,0 +1,278 @@
+"""The drop experiment (physics.md section 7): equilibrate, shear, oscillate, measure.
+
+Example::
+
+    import vdwdrop
+    from vdwdrop import experiment, config
+    cfg = config.load_config(overrides=["drop.nx=20", "drop.ny=20", "experiment.t_end=20"])
+    drop, info = experiment.equilibrate(cfg)
+    drop.deform(cfg["experiment"]["aspect_ratio"])
+    result = experiment.oscillate(drop, cfg)
+    fit = vdwdrop.analysis.fit_oscillation(result.timeseries["time"], result.timeseries["aspect_ratio_fixed"])
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import tempfile
+import time as _time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import analysis
+from ._core import Drop, Integrator, __version__
+from .config import default_config, validate_config
+from .io import TIMESERIES
+
+__all__ = ["equilibrate", "oscillate", "OscillationResult", "cache_directory", "equilibrium_key", "sample"]
+
+
+def _progress(total, desc, enabled):
+    if not enabled:
+        return None
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, desc=desc, unit="t", mininterval=0.5, smoothing=0.1,
+                bar_format="{l_bar}{bar}| t={n:.1f}/{total:.0f} [{elapsed}<{remaining}{postfix}]")
+
+
+def _tick(bar, dt):
+    if bar is not None:
+        bar.update(min(dt, max(bar.total - bar.n, 0.0)))
+
+
+def cache_directory(cfg) -> str:
+    d = cfg["equilibrate"]["cache_dir"] or os.environ.get("VDWDROP_CACHE") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME", os.path.expanduser("~/.cache")), "vdwdrop")
+    return d
+
+
+def equilibrium_key(cfg) -> str:
+    """Hash of every parameter that shapes the equilibrium drop (and the vdwdrop version)."""
+    eq = {k: v for k, v in cfg["equilibrate"].items() if k not in ("cache", "cache_dir")}
+    blob = json.dumps({"model": cfg["model"], "drop": cfg["drop"], "equilibrate": eq, "version": __version__},
+                      sort_keys=True)
+    return hashlib.sha256(blob.encode()).hexdigest()[:20]
+
+
+def _save_drop(path, drop, info):
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), suffix=".tmp")
+    os.close(fd)
+    try:
+        with open(tmp, "wb") as f:
+            np.savez(f, positions=drop.positions, velocities=drop.velocities, density=drop.density,
+                     temperature=drop.temperature, mass=drop.mass, info=json.dumps(info))
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def _load_drop(path):
+    with np.load(path) as z:
+        drop = Drop(z["positions"], velocities=z["velocities"], temperature=z["temperature"], mass=z["mass"],
+                    density=z["density"])
+        info = json.loads(str(z["info"]))
+    return drop, info
+
+
+def equilibrate(cfg=None, *, progress=False, use_cache=None):
+    """Condense the lattice of ``cfg['drop']`` into a quasi-equilibrium circular drop.
+
+    The thermostat holds T at drop.temperature; a strong damping carries the block through its
+    first collapse, then a weak one; it stops when the kinetic energy per particle and the
+    roundness (boundary radius spread) are below their thresholds, after t_min, or at t_max.
+    Results are cached under a key of every parameter that shapes them.
+
+    Returns
+    -------
+    (Drop, dict) the drop (velocities as reached) and info: time, steps, settled, kinetic,
+    roundness, interior_density, radius, cached.
+    """
+    cfg = validate_config(cfg or default_config())
+    eq, dr = cfg["equilibrate"], cfg["drop"]
+    use_cache = eq["cache"] if use_cache is None else use_cache
+    path = os.path.join(cache_directory(cfg), f"equilibrium-{equilibrium_key(cfg)}.npz")
+    if use_cache and os.path.exists(path):
+        try:
+            drop, info = _load_drop(path)
+            info["cached"] = True
+            return drop, info
+        except (OSError, ValueError, KeyError):
+            warnings.warn(f"ignoring unreadable equilibrium cache {path}")
+
+    drop = Drop.lattice(dr["nx"], dr["ny"], spacing=dr["spacing"], temperature=dr["temperature"], mass=dr["mass"])
+    kw = dict(cfg["model"], kgc=eq["kgc"], thermostat=dr["temperature"], damping=eq["damping_strong"])
+    integ = Integrator(drop, **kw)
+    dt = integ.dt
+    bar = _progress(eq["t_max"], "equilibrate", progress)
+    wall0 = _time.perf_counter()
+    settled = False
+    n = len(drop)
+    try:
+        def advance(t_target):
+            steps = int(round((t_target - integ.time) / dt))
+            while steps > 0:
+                chunk = min(steps, 200)
+                t0 = integ.time
+                integ.run(chunk)
+                steps -= chunk
+                if bar is not None:
+                    _tick(bar, integ.time - t0)
+                    bar.set_postfix_str(f"{n * integ.step_count / (_time.perf_counter() - wall0):.3g} particle-steps/s")
+
+        advance(min(eq["t_strong"], eq["t_max"]))
+        integ.damping = eq["damping_weak"]
+        while integ.time < eq["t_max"] - 0.5 * dt:
+            advance(min(integ.time + eq["check_every"], eq["t_max"]))
+            ke = integ.energy()["kinetic"] / n
+            rnd = analysis.roundness(drop.positions)
+            if integ.time >= eq["t_min"] and ke < eq["kinetic_per_particle"] and rnd < eq["roundness"]:
+                settled = True
+                break
+    finally:
+        if bar is not None:
+            bar.close()
+    if not settled:
+        warnings.warn(f"equilibration reached t_max = {eq['t_max']} before settling "
+                      f"(kinetic energy per particle {integ.energy()['kinetic'] / n:.3g}, roundness "
+                      f"{analysis.roundness(drop.positions):.3g})")
+    rho_in, R = interior_density_and_radius(drop, cfg["experiment"]["interior_radius"])
+    info = dict(time=integ.time, steps=integ.step_count, settled=settled, kinetic=integ.energy()["kinetic"],
+                roundness=analysis.roundness(drop.positions), interior_density=rho_in, radius=R,
+                interior_pressure=float(np.mean(integ.pressure()[analysis.interior_mask(drop.positions, 0.5 * R)])),
+                wall_seconds=_time.perf_counter() - wall0, cached=False)
+    if use_cache:
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        _save_drop(path, drop, info)
+    return drop, info
+
+
+def interior_density_and_radius(drop, fraction=0.5, iterations=3):
+    """Mean density within fraction * R of the centre, with R the equivalent radius of that density."""
+    rho = float(np.nanmean(drop.density))
+    M = float(drop.mass.sum())
+    for _ in range(iterations):
+        R = analysis.equivalent_radius(M, rho)
+        mask = analysis.interior_mask(drop.positions, fraction * R)
+        if mask.sum() == 0:
+            break
+        rho = float(drop.density[mask].mean())
+    return rho, analysis.equivalent_radius(M, rho)
+
+
+def sample(integ, drop, interior_radius) -> dict:
+    """One time-series sample (the names of vdwdrop.io.TIMESERIES)."""
+    x, u, m = drop.positions, drop.velocities, drop.mass
+    c = analysis.centre_of_mass(x, m)
+    e = integ.energy()
+    p = (m[:, None] * u).sum(axis=0)
+    d = x - c
+    inside = np.linalg.norm(d, axis=1) < interior_radius
+    return {
+        "time": integ.time, "step": integ.step_count,
+        "aspect_ratio_fixed": analysis.aspect_ratio_fixed(x, m),
+        "aspect_ratio_principal": analysis.aspect_ratio_principal(x, m),
+        "com_x": c[0], "com_y": c[1],
+        "kinetic": e["kinetic"], "thermal": e["thermal"], "cohesive": e["cohesive"], "total_energy": e["total"],
+        "temperature": float((m * drop.temperature).sum() / m.sum()),
+        "interior_density": float(drop.density[inside].mean()) if inside.any() else math.nan,
+        "momentum_x": p[0], "momentum_y": p[1],
+        "angular_momentum": float((m * (d[:, 0] * u[:, 1] - d[:, 1] * u[:, 0])).sum()),
+    }
+
+
+@dataclass
+class OscillationResult:
+    timeseries: dict = field(default_factory=dict)
+    frame_times: list = field(default_factory=list)
+    frames: list = field(default_factory=list)  # dicts of arrays, kept when no writer is given
+    wall_seconds: float = 0.0
+    particle_steps_per_second: float = 0.0
+    integrator: object = None
+
+
+def oscillate(drop, cfg=None, *, writer=None, progress=False, keep_frames=None, stop=None):
+    """Free oscillation (no thermostat, no damping) of ``drop`` for cfg['experiment']['t_end'].
+
+    Samples the time series every ``sample_every`` steps and particle frames every ``frame_every``
+    time units (and at the start and end). With ``writer`` (a vdwdrop.io.RunWriter) both are
+    appended to the run file as they come; ``keep_frames`` keeps them in memory as well (default:
+    when there is no writer). ``stop`` is an optional callable checked between chunks; when it
+    returns True the run ends early (the data so far are kept).
+    """
+    cfg = validate_config(cfg or default_config())
+    ex = cfg["experiment"]
+    keep_frames = writer is None if keep_frames is None else keep_frames
+    integ = Integrator(drop, **cfg["model"])
+    rho_in, R = interior_density_and_radius(drop, ex["interior_radius"])
+    r_in = ex["interior_radius"] * R
+    n = len(drop)
+    dt = integ.dt
+    total_steps = int(round(ex["t_end"] / dt))
+    every = ex["sample_every"]
+    frame_steps = int(round(ex["frame_every"] / dt)) if ex["frame_every"] > 0 else total_steps
+    frame_steps = max(frame_steps, 1)
+    result = OscillationResult(integrator=integ)
+    buffer = {k: [] for k in TIMESERIES}
+    series = {k: [] for k in TIMESERIES}
+
+    def flush():
+        if writer is not None and buffer["time"]:
+            writer.append_samples(buffer)
+        for k in TIMESERIES:
+            series[k].extend(buffer[k])
+            buffer[k].clear()
+
+    def record_sample():
+        s = sample(integ, drop, r_in)
+        for k in TIMESERIES:
+            buffer[k].append(s[k])
+
+    def record_frame():
+        result.frame_times.append(integ.time)
+        if writer is not None:
+            writer.append_frame(integ.time, drop)
+        if keep_frames:
+            result.frames.append({k: np.array(getattr(drop, k)) for k in ("positions", "velocities", "density", "temperature")})
+
+    bar = _progress(ex["t_end"], "oscillate", progress)
+    wall0 = _time.perf_counter()
+    record_sample()
+    record_frame()
+    last_flush = _time.perf_counter()
+    try:
+        while integ.step_count < total_steps:
+            to_sample = every - integ.step_count % every
+            to_frame = frame_steps - integ.step_count % frame_steps
+            chunk = min(to_sample, to_frame, total_steps - integ.step_count)
+            t0 = integ.time
+            integ.run(chunk)
+            if integ.step_count % every == 0 or integ.step_count == total_steps:
+                record_sample()
+            if integ.step_count % frame_steps == 0 or integ.step_count == total_steps:
+                record_frame()
+            if _time.perf_counter() - last_flush > 5.0:
+                flush()
+                last_flush = _time.perf_counter()
+            if bar is not None:
+                _tick(bar, integ.time - t0)
+                rate = n * integ.step_count / max(_time.perf_counter() - wall0, 1e-9)
+                bar.set_postfix_str(f"{rate:.3g} particle-steps/s")
+            if stop is not None and stop():
+                break
+    finally:
+        flush()
+        if bar is not None:
+            bar.close()
+        result.wall_seconds = _time.perf_counter() - wall0
+        result.particle_steps_per_second = n * integ.step_count / max(result.wall_seconds, 1e-9)
+        result.timeseries = {k: np.asarray(v, dtype=float) for k, v in series.items()}
+    return result

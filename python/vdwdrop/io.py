@@ -1,0 +1,216 @@
+"""HDF5 run files (h5py) and their XDMF companions; schema in docs/output.md.
+
+Layout of ``RUN.h5`` (schema ``vdwdrop-run/1``)::
+
+    /                 attrs: schema, vdwdrop_version, git_commit, compiler, flags, threads,
+                             started, finished, status, config_toml, config_json
+    /equilibrium      positions (N,2), velocities (N,2), density (N,), temperature (N,), mass (N,)
+                      attrs: time, interior_density, radius, settled, ...
+    /timeseries/NAME  (S,) float64, resizable: time, step, aspect_ratio_fixed, ...
+    /frames/time      (F,)
+    /frames/NAME      (F, N, 2) positions, velocities; (F, N) density, temperature
+    /analysis         attrs: period, damping, amplitude (+ _err), sigma_laplace, reynolds, ...
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import os
+import subprocess
+
+import h5py
+import numpy as np
+
+from ._core import __version__, build_info, get_num_threads
+
+SCHEMA = "vdwdrop-run/1"
+TIMESERIES = [
+    "time", "step", "aspect_ratio_fixed", "aspect_ratio_principal", "com_x", "com_y",
+    "kinetic", "thermal", "cohesive", "total_energy", "temperature", "interior_density",
+    "momentum_x", "momentum_y", "angular_momentum",
+]
+FRAME_FIELDS = {"positions": 2, "velocities": 2, "density": 0, "temperature": 0}
+
+__all__ = ["SCHEMA", "TIMESERIES", "RunWriter", "RunFile", "open_run", "write_xdmf", "RunFileError", "git_commit"]
+
+
+class RunFileError(ValueError):
+    """A file that is not a readable vdwdrop run file."""
+
+
+def git_commit() -> str:
+    """The source tree's git commit, or '' if unknown."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    for d in (here, os.getcwd()):
+        try:
+            out = subprocess.run(["git", "-C", d, "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5)
+            if out.returncode == 0:
+                return out.stdout.strip()
+        except (OSError, subprocess.SubprocessError):
+            pass
+    return ""
+
+
+def _now() -> str:
+    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+
+
+class RunWriter:
+    """Writes one run file incrementally; every append is flushed, so a killed run leaves a file that
+    opens and holds what was written before."""
+
+    def __init__(self, path, config_toml: str, config: dict, n_particles: int, mode="w"):
+        self.path = os.fspath(path)
+        self.n = int(n_particles)
+        self.f = h5py.File(self.path, mode)
+        if mode == "w":
+            a = self.f.attrs
+            b = build_info()
+            a["schema"] = SCHEMA
+            a["vdwdrop_version"] = __version__
+            a["git_commit"] = git_commit()
+            a["compiler"] = b["compiler"]
+            a["flags"] = b["flags"]
+            a["threads"] = get_num_threads()
+            a["started"] = _now()
+            a["finished"] = ""
+            a["status"] = "running"
+            a["writer"] = "python"
+            a["config_toml"] = config_toml
+            a["config_json"] = json.dumps(config)
+            ts = self.f.create_group("timeseries")
+            for name in TIMESERIES:
+                ts.create_dataset(name, shape=(0,), maxshape=(None,), dtype="f8", chunks=(1024,))
+            fr = self.f.create_group("frames")
+            fr.create_dataset("time", shape=(0,), maxshape=(None,), dtype="f8", chunks=(64,))
+            for name, dim in FRAME_FIELDS.items():
+                shape = (0, self.n, 2) if dim else (0, self.n)
+                fr.create_dataset(name, shape=shape, maxshape=(None,) + shape[1:], dtype="f8",
+                                  chunks=(1,) + shape[1:])
+            self.f.create_group("analysis")
+        self.f.flush()
+
+    def write_equilibrium(self, drop, info: dict):
+        g = self.f.require_group("equilibrium")
+        for name in ("positions", "velocities", "density", "temperature", "mass"):
+            if name in g:
+                del g[name]
+            g.create_dataset(name, data=np.asarray(getattr(drop, name)))
+        for k, v in info.items():
+            g.attrs[k] = v
+        self.f.flush()
+
+    def append_samples(self, samples: dict):
+        """Append equal-length arrays for every TIMESERIES name."""
+        ts = self.f["timeseries"]
+        k = len(samples["time"])
+        for name in TIMESERIES:
+            d = ts[name]
+            n0 = d.shape[0]
+            d.resize((n0 + k,))
+            d[n0:] = np.asarray(samples[name], dtype=float)
+        self.f.flush()
+
+    def append_frame(self, time: float, drop):
+        fr = self.f["frames"]
+        n0 = fr["time"].shape[0]
+        fr["time"].resize((n0 + 1,))
+        fr["time"][n0] = time
+        for name in FRAME_FIELDS:
+            d = fr[name]
+            d.resize((n0 + 1,) + d.shape[1:])
+            d[n0] = np.asarray(getattr(drop, name))
+        self.f.flush()
+
+    def write_analysis(self, results: dict):
+        g = self.f["analysis"]
+        for k, v in results.items():
+            g.attrs[k] = v
+        self.f.flush()
+
+    def close(self, status="completed"):
+        if self.f.id.valid:
+            self.f.attrs["finished"] = _now()
+            self.f.attrs["status"] = status
+            self.f.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        self.close("completed" if exc_type is None else f"failed: {exc}")
+        return False
+
+
+class RunFile:
+    """Read access to a run file: ``config``, ``timeseries`` (dict of arrays), ``frames``, ``analysis``."""
+
+    def __init__(self, path):
+        self.path = os.fspath(path)
+        try:
+            f = h5py.File(self.path, "r")
+        except FileNotFoundError:
+            raise RunFileError(f"{self.path}: no such file") from None
+        except OSError as err:
+            raise RunFileError(f"{self.path}: not a readable HDF5 file (truncated or foreign?): {err}") from None
+        with f:
+            schema = f.attrs.get("schema", None)
+            if isinstance(schema, bytes):
+                schema = schema.decode()
+            if schema != SCHEMA:
+                raise RunFileError(f"{self.path}: not a vdwdrop run file (schema {schema!r}, expected {SCHEMA!r})")
+            self.attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
+            try:
+                self.config = json.loads(self.attrs.get("config_json", "{}"))
+                self.timeseries = {k: f["timeseries"][k][()] for k in f["timeseries"]}
+                fr = f["frames"]
+                self.frames = {k: fr[k][()] for k in fr}
+                self.analysis = dict(f["analysis"].attrs) if "analysis" in f else {}
+                self.equilibrium = {k: f["equilibrium"][k][()] for k in f["equilibrium"]} if "equilibrium" in f else {}
+                self.equilibrium_info = dict(f["equilibrium"].attrs) if "equilibrium" in f else {}
+            except (KeyError, OSError) as err:
+                raise RunFileError(f"{self.path}: incomplete run file: {err}") from None
+        self.analysis = {k: (v.item() if hasattr(v, "item") else v) for k, v in self.analysis.items()}
+
+    @property
+    def n_frames(self) -> int:
+        return len(self.frames.get("time", []))
+
+
+def open_run(path) -> RunFile:
+    return RunFile(path)
+
+
+def write_xdmf(h5_path, xdmf_path=None) -> str:
+    """An XDMF 3 file beside the run file: the frames as a temporal collection of point clouds."""
+    run = RunFile(h5_path)
+    xdmf_path = xdmf_path or os.path.splitext(os.fspath(h5_path))[0] + ".xdmf"
+    href = os.path.basename(os.fspath(h5_path))
+    times = run.frames["time"]
+    n = run.frames["positions"].shape[1] if run.n_frames else 0
+    F = run.n_frames
+    grids = []
+    for k, t in enumerate(times):
+        def slab(name, cols):
+            dims = f"1 {n} {cols}" if cols else f"1 {n}"
+            full = f"{F} {n} {cols}" if cols else f"{F} {n}"
+            start = f"{k} 0 0" if cols else f"{k} 0"
+            stride = "1 1 1" if cols else "1 1"
+            return (f'<DataItem ItemType="HyperSlab" Dimensions="{dims}" Type="HyperSlab">'
+                    f'<DataItem Dimensions="3 {3 if cols else 2}" Format="XML">{start} {stride} {dims}</DataItem>'
+                    f'<DataItem Dimensions="{full}" NumberType="Float" Precision="8" Format="HDF">{href}:/frames/{name}</DataItem>'
+                    "</DataItem>")
+        attrs = "".join(
+            f'<Attribute Name="{name}" AttributeType="Scalar" Center="Node">{slab(name, 0)}</Attribute>'
+            for name in ("density", "temperature"))
+        attrs += f'<Attribute Name="velocity" AttributeType="Vector" Center="Node">{slab("velocities", 2)}</Attribute>'
+        grids.append(f'<Grid Name="frame{k}" GridType="Uniform"><Time Value="{t:.10g}"/>'
+                     f'<Topology TopologyType="Polyvertex" NumberOfElements="{n}"/>'
+                     f'<Geometry GeometryType="XY">{slab("positions", 2)}</Geometry>{attrs}</Grid>')
+    text = ('<?xml version="1.0" ?>\n<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>\n<Xdmf Version="3.0">\n<Domain>\n'
+            '<Grid Name="drop" GridType="Collection" CollectionType="Temporal">\n' + "\n".join(grids)
+            + "\n</Grid>\n</Domain>\n</Xdmf>\n")
+    with open(xdmf_path, "w") as f:
+        f.write(text)
+    return xdmf_path

@@ -1,0 +1,132 @@
+"""One run end to end: equilibrate, shear, oscillate, analyse, write HDF5/XDMF/plots, summarise."""
+
+from __future__ import annotations
+
+import math
+import os
+import time as _time
+
+import h5py
+import numpy as np
+
+from . import analysis
+from ._core import set_num_threads
+from .config import to_toml, validate_config
+from .experiment import equilibrate, oscillate
+from .io import RunFile, RunWriter, write_xdmf
+
+__all__ = ["run_experiment", "analyze_run", "summary_text"]
+
+
+def analyze_run(h5_path, write=True) -> dict:
+    """Fit lambda(t) and derive the physics of a run file; stores the results in /analysis."""
+    run = RunFile(h5_path)
+    ts = run.timeseries
+    cfg = run.config
+    eta = cfg.get("model", {}).get("eta", math.nan)
+    info = run.equilibrium_info
+    rho = float(info.get("interior_density", np.nanmean(ts["interior_density"][:1]) if len(ts["time"]) else math.nan))
+    R = float(info.get("radius", math.nan))
+    res: dict = {}
+    t, lam = ts.get("time", np.array([])), ts.get("aspect_ratio_fixed", np.array([]))
+    try:
+        fit = analysis.fit_oscillation(t, lam)
+        res.update(fit)
+        res["fit_ok"] = True
+    except (ValueError, RuntimeError) as err:
+        res.update({k: math.nan for k in ("period", "period_err", "damping", "damping_err", "amplitude",
+                                          "amplitude_err", "omega", "omega_err", "phase", "phase_err",
+                                          "offset", "offset_err", "rms_residual")})
+        res["fit_ok"] = False
+        res["fit_error"] = str(err)
+    p_in = float(info.get("interior_pressure", math.nan))
+    sigma_laplace = analysis.surface_tension_laplace(p_in, R) if np.isfinite(p_in) else math.nan
+    res["sigma_laplace"] = sigma_laplace
+    # Cross-check: the surface tension the measured frequency implies, sigma = omega^2 rho R^3 / 6.
+    res["sigma_from_frequency"] = res["omega"] ** 2 * rho * R**3 / 6 if res["fit_ok"] else math.nan
+    res["interior_density"] = rho
+    res["radius"] = R
+    res["reynolds"] = analysis.reynolds_number(rho, sigma_laplace, R, eta) if sigma_laplace > 0 else math.nan
+    sf = res["sigma_from_frequency"]
+    res["reynolds_from_frequency"] = analysis.reynolds_number(rho, sf, R, eta) if sf > 0 else math.nan
+    lin = analysis.linear_theory(sigma_laplace, rho, R, eta) if sigma_laplace > 0 else {"omega2": math.nan, "gamma2": math.nan, "period": math.nan}
+    res["linear_omega2"], res["linear_gamma2"], res["linear_period"] = lin["omega2"], lin["gamma2"], lin["period"]
+    e = ts.get("total_energy", np.array([]))
+    res["energy_drift"] = float((e[-1] - e[0]) / abs(e[0])) if len(e) > 1 else math.nan
+    res["t_end"] = float(t[-1]) if len(t) else math.nan
+    if write:
+        with h5py.File(h5_path, "a") as f:
+            g = f.require_group("analysis")
+            for k, v in res.items():
+                g.attrs[k] = v
+    return res
+
+
+def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
+    def f(name, fmt="{:.4g}"):
+        v = res.get(name, math.nan)
+        return fmt.format(v) if isinstance(v, (int, float)) and np.isfinite(v) else "n/a"
+
+    lines = ["vdwdrop run summary", "-" * 60]
+    if run is not None:
+        ex = run.config.get("experiment", {})
+        m = run.config.get("model", {})
+        lines.append(f"case: kernel={m.get('kernel')} lambda0={ex.get('aspect_ratio')} eta={m.get('eta')} "
+                     f"N={run.equilibrium['positions'].shape[0] if run.equilibrium else '?'} t_end={ex.get('t_end')}")
+    lines += [
+        f"equilibrium: interior density {f('interior_density', '{:.5f}')}, radius {f('radius', '{:.3f}')}",
+        f"oscillation: period {f('period', '{:.2f}')} ± {f('period_err', '{:.2f}')}, "
+        f"damping {f('damping', '{:.5f}')} ± {f('damping_err', '{:.5f}')}, "
+        f"amplitude (ln lambda) {f('amplitude', '{:.3f}')} ± {f('amplitude_err', '{:.3f}')}",
+        f"surface tension: Laplace (one drop) {f('sigma_laplace', '{:.3g}')}, from the measured frequency "
+        f"{f('sigma_from_frequency', '{:.3g}')} (Re = {f('reynolds_from_frequency', '{:.3g}')})",
+        f"linear theory (Laplace sigma): period {f('linear_period', '{:.2f}')}, damping {f('linear_gamma2', '{:.5f}')}; "
+        f"Re = {f('reynolds', '{:.3g}')}",
+        f"energy drift: {f('energy_drift', '{:.2e}')} (relative, over the free run)",
+    ]
+    if not res.get("fit_ok", True):
+        lines.append(f"fit: {res.get('fit_error')}")
+    if wall is not None:
+        lines.append(f"wall time: {wall:.1f} s")
+    return "\n".join(lines)
+
+
+def run_experiment(cfg, outdir, *, progress=True, log=print, stop=None) -> dict:
+    """Run the experiment of ``cfg`` into ``outdir``: <name>.h5, .xdmf, PNG plots and summary.txt."""
+    cfg = validate_config(cfg)
+    wall0 = _time.perf_counter()
+    if cfg["output"]["threads"] > 0:
+        set_num_threads(cfg["output"]["threads"])
+    os.makedirs(outdir, exist_ok=True)
+    name = cfg["output"]["name"]
+    h5 = os.path.join(outdir, f"{name}.h5")
+    drop, info = equilibrate(cfg, progress=progress)
+    log(f"equilibrium drop: t = {info['time']:.0f}{' (cached)' if info['cached'] else ''}, interior density "
+        f"{info['interior_density']:.5f}, radius {info['radius']:.3f}, settled = {info['settled']}")
+    writer = RunWriter(h5, to_toml(cfg), cfg, len(drop))
+    status = "completed"
+    try:
+        writer.write_equilibrium(drop, info)
+        drop.deform(cfg["experiment"]["aspect_ratio"])
+        oscillate(drop, cfg, writer=writer, progress=progress, stop=stop)
+        if stop is not None and stop():
+            status = "interrupted"
+    except BaseException as err:
+        status = f"failed: {err}"
+        raise
+    finally:
+        writer.close(status)
+    res = analyze_run(h5)
+    files = [h5]
+    if cfg["output"]["xdmf"]:
+        files.append(write_xdmf(h5))
+    if cfg["output"]["plots"]:
+        from .plots import plot_all
+
+        files += plot_all(h5, outdir, name)
+    wall = _time.perf_counter() - wall0
+    text = summary_text(res, RunFile(h5), wall)
+    with open(os.path.join(outdir, "summary.txt"), "w") as f:
+        f.write(text + "\n")
+    files.append(os.path.join(outdir, "summary.txt"))
+    return {"h5": h5, "files": files, "analysis": res, "summary": text, "wall_seconds": wall, "status": status}

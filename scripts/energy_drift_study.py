@@ -1,0 +1,23 @@
+"""Energy drift of the free (adiabatic) scheme against dt and scheme: a condensing 30 x 30 block,
+every term on, from the lattice at rest, to t = 10.
+
+    .venv/bin/python scripts/energy_drift_study.py
+"""
+
+import vdwdrop
+
+
+def drift(t_end=10.0, **kw):
+    d = vdwdrop.Drop.lattice(30, 30)
+    integ = vdwdrop.Integrator(d, **kw)
+    e0 = integ.energy()["total"]
+    integ.run(int(round(t_end / integ.dt)))
+    return (integ.energy()["total"] - e0) / abs(e0)
+
+
+if __name__ == "__main__":
+    print(f"threads {vdwdrop.get_num_threads()}")
+    print("| variant | relative drift of E over t = 10 |\n|---|---|")
+    for kw in [dict(), dict(dt=0.0025), dict(dt=0.00125), dict(scheme="predictor_corrector"),
+               dict(kgc=False), dict(shepard_every=0)]:
+        print(f"| {kw or 'defaults (leapfrog, dt = 0.005)'} | {drift(**kw):.2e} |")

@@ -1,0 +1,74 @@
+"""Shape measures, the oscillation fit and the linear theory."""
+
+import math
+
+import numpy as np
+import pytest
+
+import vdwdrop
+from vdwdrop import analysis, theory
+
+
+def lattice_disc(R=20.5, d=0.7266):
+    g = np.arange(-int(R / d) - 2, int(R / d) + 3) * d
+    x = np.stack(np.meshgrid(g, g), axis=-1).reshape(-1, 2)
+    return x[np.hypot(x[:, 0], x[:, 1]) < R]
+
+
+@pytest.mark.parametrize("lam", [1.2, 1.5, 2.0, 3.0, 4.0, 5.0])
+def test_sheared_uniform_disc_has_requested_aspect_ratio(lam):
+    x = lattice_disc()
+    d = vdwdrop.Drop(x + [1.0, -2.0])
+    d.deform(lam)
+    assert analysis.aspect_ratio_fixed(d.positions) == pytest.approx(lam, rel=0.02)
+    assert analysis.aspect_ratio_principal(d.positions) == pytest.approx(lam, rel=0.02)
+    # semi-axes a = (1 + e) R along y and b = R / (1 + e): for lambda = 4, a = 41, b = 10.25
+    if lam == 4.0:
+        y = d.positions - d.centre_of_mass()
+        assert np.abs(y[:, 1]).max() == pytest.approx(41.0, rel=0.02)
+        assert np.abs(y[:, 0]).max() == pytest.approx(10.25, rel=0.03)
+
+
+def test_fixed_aspect_ratio_crosses_one_principal_does_not():
+    x = lattice_disc(10.0)
+    oblate = x * [1.5, 1 / 1.5]
+    assert analysis.aspect_ratio_fixed(oblate) < 1 < analysis.aspect_ratio_principal(oblate)
+    rot = np.array([[0.8, -0.6], [0.6, 0.8]])
+    assert analysis.aspect_ratio_principal(oblate @ rot.T) == pytest.approx(analysis.aspect_ratio_principal(oblate))
+
+
+def test_roundness_of_circle_and_square():
+    assert analysis.roundness(lattice_disc()) < 0.01
+    g = np.arange(50) * 0.75
+    square = np.stack(np.meshgrid(g, g), axis=-1).reshape(-1, 2)
+    assert analysis.roundness(square) > 0.1
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_fit_recovers_damped_oscillation_from_noisy_signal(seed):
+    rng = np.random.default_rng(seed)
+    t = np.arange(0, 400, 0.1)
+    A, gamma, T, c = 1.2, 0.008, 73.0, 0.02
+    y = A * np.exp(-gamma * t) * np.cos(2 * np.pi * t / T) + c + rng.normal(0, 0.02, t.size)
+    fit = analysis.fit_oscillation(t, np.exp(y))
+    for key, true in (("period", T), ("damping", gamma), ("amplitude", A)):
+        assert abs(fit[key] - true) < 5 * fit[key + "_err"] + 1e-3 * true, key
+        assert fit[key + "_err"] < 0.05 * true
+    assert fit["rms_residual"] == pytest.approx(0.02, rel=0.1)
+
+
+def test_fit_refuses_a_signal_that_does_not_oscillate():
+    t = np.linspace(0, 10, 100)
+    with pytest.raises(ValueError, match="oscillation"):
+        analysis.fit_oscillation(t, np.exp(np.exp(-t)))
+
+
+def test_linear_theory_formulas():
+    sigma, rho, R, eta = 3.9, 1.894, 20.5, 1.0
+    lin = analysis.linear_theory(sigma, rho, R, eta)
+    assert lin["omega2"] == pytest.approx(math.sqrt(6 * sigma / (rho * R**3)))
+    assert lin["gamma2"] == pytest.approx(4 * (eta / rho) / R**2)
+    assert lin["period"] == pytest.approx(2 * math.pi / math.sqrt(lin["omega2"] ** 2 - lin["gamma2"] ** 2))
+    assert analysis.reynolds_number(rho, sigma, R, eta) == pytest.approx(math.sqrt(rho * sigma * R))
+    assert analysis.equivalent_radius(2500, 1.894427) == pytest.approx(20.50, abs=0.01)
+    assert theory.rayleigh_frequency(1.0, 1.0, 1.0, mode=3) == pytest.approx(math.sqrt(24))

@@ -1,0 +1,117 @@
+"""A small run through the command line, and what analyze, plot and info make of it."""
+
+import os
+import re
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+import pytest
+
+import vdwdrop
+from vdwdrop import cli, io
+
+SMALL = ["drop.nx=16", "drop.ny=16", "equilibrate.t_min=5", "equilibrate.t_max=20", "experiment.t_end=30",
+         "experiment.frame_every=5", "experiment.shape_times=[0, 10, 20, 30]"]
+
+
+def small_run(tmp_path, extra=()):
+    out = tmp_path / "out"
+    args = ["run", "-q", "-o", str(out)]
+    for s in SMALL + [f"equilibrate.cache_dir='{tmp_path / 'cache'}'"] + list(extra):
+        args += ["--set", s]
+    assert cli.main(args) == 0
+    return out
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    return small_run(tmp_path_factory.mktemp("cli"))
+
+
+def test_run_writes_every_documented_dataset(run_dir):
+    h5 = run_dir / "run.h5"
+    for name in ("run.h5", "run.xdmf", "run_shapes.png", "run_aspect_ratio.png", "run_energy.png", "summary.txt"):
+        assert (run_dir / name).stat().st_size > 0, name
+    with h5py.File(h5, "r") as f:
+        assert f.attrs["schema"] == io.SCHEMA and f.attrs["status"] == "completed"
+        for key in ("vdwdrop_version", "git_commit", "compiler", "flags", "threads", "started", "finished", "config_toml"):
+            assert key in f.attrs
+        for name in io.TIMESERIES:
+            assert f["timeseries"][name].shape[0] >= 30 // 0.1, name
+        n = f["equilibrium/positions"].shape[0]
+        assert n == 256
+        assert f["frames/positions"].shape == (7, n, 2) and f["frames/density"].shape == (7, n)
+        for key in ("period", "damping", "amplitude", "energy_drift", "interior_density", "radius"):
+            assert key in f["analysis"].attrs
+    run = io.RunFile(h5)
+    ts = run.timeseries
+    assert ts["aspect_ratio_fixed"][0] == pytest.approx(4.0, rel=0.05)
+    assert abs(run.analysis["energy_drift"]) < 1e-4
+    assert np.all(np.diff(ts["time"]) > 0)
+    xdmf = (run_dir / "run.xdmf").read_text()
+    assert xdmf.count("<Grid Name=\"frame") == 7 and "run.h5:/frames/positions" in xdmf
+
+
+def test_analyze_plot_info_on_the_run(run_dir, capsys, tmp_path):
+    h5 = str(run_dir / "run.h5")
+    assert cli.main(["analyze", h5]) == 0
+    assert "period" in capsys.readouterr().out
+    assert cli.main(["info", h5]) == 0
+    text = capsys.readouterr().out
+    assert "vdwdrop-run/1" in text and "particles 256" in text and "frames 7" in text
+    assert cli.main(["plot", h5, "-o", str(tmp_path), "--animate", "--field", "speed"]) == 0
+    made = os.listdir(tmp_path)
+    assert "run_shapes.png" in made and any(m in made for m in ("run.mp4", "run.gif"))
+
+
+def test_equilibrium_is_cached(tmp_path):
+    cfg = vdwdrop.config.load_config(None, SMALL + [f"equilibrate.cache_dir='{tmp_path}'"])
+    a, info_a = vdwdrop.equilibrate(cfg)
+    b, info_b = vdwdrop.equilibrate(cfg)
+    assert not info_a["cached"] and info_b["cached"]
+    assert np.array_equal(a.positions, b.positions) and np.array_equal(a.density, b.density)
+    other = vdwdrop.config.load_config(None, SMALL + [f"equilibrate.cache_dir='{tmp_path}'", "model.eta=0.5"])
+    assert vdwdrop.experiment.equilibrium_key(other) != vdwdrop.experiment.equilibrium_key(cfg)
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["run", "--set", "model.eat=1"], "did you mean 'model.eta'"),
+        (["run", "--set", "model.dt=-1"], "'model.dt'"),
+        (["info", "/nonexistent.h5"], "no such file"),
+    ],
+)
+def test_errors_exit_2_with_a_clear_message(args, message, capsys):
+    assert cli.main(args) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_foreign_and_truncated_files(tmp_path, capsys):
+    foreign = tmp_path / "foreign.h5"
+    with h5py.File(foreign, "w") as f:
+        f["x"] = 1
+    assert cli.main(["info", str(foreign)]) == 2
+    assert "not a vdwdrop run file" in capsys.readouterr().err
+    trunc = tmp_path / "trunc.h5"
+    trunc.write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 100)
+    assert cli.main(["analyze", str(trunc)]) == 2
+    assert "not a readable HDF5 file" in capsys.readouterr().err
+
+
+def test_help_for_every_command():
+    for cmd in ([], ["run"], ["analyze"], ["plot"], ["info"], ["config"]):
+        out = subprocess.run([sys.executable, "-m", "vdwdrop", *cmd, "--help"], capture_output=True, text=True)
+        assert out.returncode == 0 and "usage: vdwdrop" in out.stdout
+
+
+def test_readme_python_example_runs_as_written(tmp_path, monkeypatch):
+    readme = open(os.path.join(os.path.dirname(__file__), "..", "README.md")).read()
+    blocks = re.findall(r"```python\n(.*?)```", readme, flags=re.S)
+    assert blocks, "README has a Python example"
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("VDWDROP_CACHE", str(tmp_path / "cache"))
+    exec(compile(blocks[0], "README.md", "exec"), {})
+    assert (tmp_path / "lambda.png").exists()

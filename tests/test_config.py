@@ -1,0 +1,63 @@
+"""Configuration: defaults, overrides, errors that name the key, generated docs."""
+
+import pathlib
+import tomllib
+
+import pytest
+
+from vdwdrop import config
+
+
+def test_defaults_are_the_paper_case():
+    cfg = config.default_config()
+    assert cfg["model"]["kernel"] == "hyperbolic" and cfg["model"]["eta"] == 1.0 and cfg["model"]["dt"] == 0.005
+    assert cfg["drop"]["nx"] * cfg["drop"]["ny"] == 2500 and cfg["experiment"]["aspect_ratio"] == 4.0
+    assert cfg["experiment"]["t_end"] == 400.0
+    assert config.validate_config(cfg) == cfg
+
+
+def test_overrides_and_toml_round_trip(tmp_path):
+    p = tmp_path / "run.toml"
+    p.write_text('[model]\neta = 0.1\nkernel = "cubic"\n[experiment]\nshape_times = [0, 10]\n')
+    cfg = config.load_config(p, ["experiment.aspect_ratio=2", "model.kgc=false"])
+    assert cfg["model"]["eta"] == 0.1 and cfg["model"]["kernel"] == "cubic" and cfg["model"]["kgc"] is False
+    assert cfg["experiment"]["aspect_ratio"] == 2.0 and cfg["experiment"]["shape_times"] == [0.0, 10.0]
+    assert config.validate_config(tomllib.loads(config.to_toml(cfg))) == cfg
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("model.eat=1", r"unknown key 'model.eat'; did you mean 'model.eta'\?"),
+        ("modle.eta=1", r"unknown key 'modle.eta'; did you mean 'model.eta'\?"),
+        ("model.eta=fast", "'model.eta' must be a number"),
+        ("model.shepard_every=2.5", "'model.shepard_every' must be an integer"),
+        ("model.kgc=1", "'model.kgc' must be true or false"),
+        ("model.eta=-1", "'model.eta' = -1.0 is not allowed; it must be >= 0"),
+        ("model.dt=0", "'model.dt' = 0.0 is not allowed"),
+        ("model.kernel=gauss", "'model.kernel' = 'gauss' is not allowed; choose one of"),
+        ("model.H=1.0", "'model.H' = 1.0 is not allowed; it must be >= model.h"),
+        ("experiment.aspect_ratio=-4", "'experiment.aspect_ratio'"),
+        ("drop.spacing=0.5", "'drop.spacing'.*1/beta"),
+        ("model.eta", "--set needs key=value"),
+    ],
+)
+def test_bad_values_name_the_key(override, message):
+    with pytest.raises(config.ConfigError, match=message):
+        config.load_config(None, [override])
+
+
+def test_bad_file(tmp_path):
+    p = tmp_path / "bad.toml"
+    p.write_text("[model\neta = 1")
+    with pytest.raises(config.ConfigError, match="not valid TOML"):
+        config.load_config(p)
+    with pytest.raises(config.ConfigError, match="cannot read config"):
+        config.load_config(tmp_path / "missing.toml")
+
+
+def test_docs_config_md_is_generated_from_the_table():
+    doc = pathlib.Path(__file__).parents[1] / "docs" / "config.md"
+    assert doc.read_text().strip() == config.config_markdown().strip(), "regenerate: vdwdrop config --markdown > docs/config.md"
+    for o in config.OPTIONS:
+        assert f"`{o.key}`" in doc.read_text()
