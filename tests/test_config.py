@@ -13,14 +13,15 @@ def test_defaults_are_the_paper_case():
     assert cfg["model"]["kernel"] == "hyperbolic" and cfg["model"]["eta"] == 1.0 and cfg["model"]["dt"] == 0.005
     assert cfg["drop"]["nx"] * cfg["drop"]["ny"] == 2500 and cfg["experiment"]["aspect_ratio"] == 4.0
     assert cfg["experiment"]["t_end"] == 400.0
+    assert cfg["model"]["kgc"] is False  # chosen by measurement, docs/validation.md
     assert config.validate_config(cfg) == cfg
 
 
 def test_overrides_and_toml_round_trip(tmp_path):
     p = tmp_path / "run.toml"
     p.write_text('[model]\neta = 0.1\nkernel = "cubic"\n[experiment]\nshape_times = [0, 10]\n')
-    cfg = config.load_config(p, ["experiment.aspect_ratio=2", "model.kgc=false"])
-    assert cfg["model"]["eta"] == 0.1 and cfg["model"]["kernel"] == "cubic" and cfg["model"]["kgc"] is False
+    cfg = config.load_config(p, ["experiment.aspect_ratio=2", "model.kgc=true"])
+    assert cfg["model"]["eta"] == 0.1 and cfg["model"]["kernel"] == "cubic" and cfg["model"]["kgc"] is True
     assert cfg["experiment"]["aspect_ratio"] == 2.0 and cfg["experiment"]["shape_times"] == [0.0, 10.0]
     assert config.validate_config(tomllib.loads(config.to_toml(cfg))) == cfg
 

@@ -90,7 +90,8 @@ H : float >= h, cohesive smoothing length (2.7, support 2H)
 alpha, beta : vdW attraction ā >= 0 and excluded volume b̄ > 0 (2, 0.5)
 k, xi : Boltzmann constant per mass and degrees of freedom (1, 2)
 kappa, eta, zeta : heat conductivity, shear and bulk viscosity (5, 1, 0.1), >= 0
-kgc : kernel gradient correction on the short-range terms (True)
+kgc : kernel gradient correction on the short-range terms (True: the paper's scheme; the
+    experiment's configuration defaults to False by measurement, docs/validation.md)
 shepard_every : Shepard density filter period in steps, 0 = off (20)
 thermostat : None or a temperature > 0 held after every step (equilibration)
 damping : velocity damping rate >= 0, u ← u exp(−damping dt) each step (equilibration)

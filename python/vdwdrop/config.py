@@ -2,7 +2,8 @@
 
 The same table validates configurations, fills defaults and generates ``docs/config.md``, so the
 documentation cannot drift from the code. Defaults are the paper's flagship case (hyperbolic
-kernel, lambda = 4, eta = 1, 2500 particles, to t = 400).
+kernel, lambda = 4, eta = 1, 2500 particles, to t = 400), except kernel gradient correction, which
+is off by measurement (docs/validation.md); ``--set model.kgc=true`` runs the paper's scheme.
 """
 
 from __future__ import annotations
@@ -65,7 +66,7 @@ OPTIONS: list[Option] = [
     Option("model.kappa", float, 5.0, "reduced", "Heat conductivity.", ">= 0", _nonneg),
     Option("model.eta", float, 1.0, "reduced", "Shear viscosity (1: the paper's 'Re ~ 6'; 0.1: 'Re ~ 60').", ">= 0", _nonneg),
     Option("model.zeta", float, 0.1, "reduced", "Bulk viscosity.", ">= 0", _nonneg),
-    Option("model.kgc", bool, True, "-", "Kernel gradient correction on the short-range terms."),
+    Option("model.kgc", bool, False, "-", "Kernel gradient correction on the short-range terms (the paper's scheme; off by default: with it the free drop develops a spurious hot, then cold, dense core; docs/validation.md)."),
     Option("model.kgc_none", float, 0.5, "-", "KGC blend: no correction where the smaller eigenvalue of A_i is below this.", "in [0, kgc_full)", _nonneg),
     Option("model.kgc_full", float, 0.75, "-", "KGC blend: full correction where the smaller eigenvalue of A_i is above this.", "> kgc_none", _pos),
     Option("model.shepard_every", int, 20, "steps", "Shepard density filter period (0 = off).", ">= 0", lambda v: v >= 0),
