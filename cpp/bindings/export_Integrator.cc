@@ -197,6 +197,15 @@ the step, the particle and the quantity; the drop is left at the last good step.
             "acceleration"_a, "density_rate"_a, "temperature_rate"_a,
             "Install derivatives as current for the present state (checkpoint restore).")
         .def_property_readonly("derivatives_current", &Integrator::derivatives_current)
+        .def_property(
+            "verlet_reference", &Integrator::verlet_reference,
+            [](Integrator& i, py::object x) {
+                const bool none = x.is_none() || py::len(x) == 0;
+                i.set_verlet_reference(none ? RowMatrixX2(0, 2) : to_rows2(x, "verlet_reference", i.drop().size()));
+            },
+            "(N, 2) positions the Verlet lists were built at ((0, 2) before the first build); with the "
+            "drop, the clock and the derivatives it restores a run bitwise.")
+        .def_property_readonly("list_rebuilds", &Integrator::list_rebuilds)
         .def_property_readonly("short_pairs", &Integrator::short_pairs)
         .def_property_readonly("long_pairs", &Integrator::long_pairs)
         .def("phase_times", [](const Integrator& i) {

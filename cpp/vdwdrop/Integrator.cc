@@ -184,6 +184,28 @@ void Integrator::update_verlet_list()
         for (Index i = 0; i < n && !stale; ++i) stale = (x.row(i) - m_vl_x.row(i)).squaredNorm() > limit;
         if (!stale) return;
     }
+    build_verlet_lists(RowMatrixX2(x));
+}
+
+RowMatrixX2 Integrator::verlet_reference() const { return m_vl_valid ? m_vl_x : RowMatrixX2(0, 2); }
+
+void Integrator::set_verlet_reference(const RowMatrixX2& reference)
+{
+    if (reference.rows() == 0) {
+        m_vl_valid = false;
+        return;
+    }
+    if (reference.rows() != m_drop.size())
+        throw std::invalid_argument("verlet reference: positions must have one row per particle");
+    build_verlet_lists(reference);
+}
+
+void Integrator::build_verlet_lists(RowMatrixX2 reference)
+{
+    // The lists are a function of the reference positions alone, so restoring the reference
+    // (checkpoints) restores the lists exactly.
+    const RowMatrixX2& x = reference;
+    const Index n = m_drop.size();
     const Real radius = 2 * m_p.H + m_p.skin;
     const Real rs = 2 * m_p.h + m_p.skin;
     m_cells.build(x);
@@ -224,7 +246,7 @@ void Integrator::update_verlet_list()
     m_nb_w.resize(total);
     m_nb_gx.resize(total);
     m_nb_gy.resize(total);
-    m_vl_x = x;
+    m_vl_x = std::move(reference);
     m_vl_valid = true;
     ++m_rebuilds;
 }

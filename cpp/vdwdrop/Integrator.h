@@ -108,12 +108,18 @@ public:
     //! Pairs (i, j), counted once per direction, in the last evaluation's short and long lists.
     Index short_pairs() const noexcept { return m_short_pairs; }
     Index long_pairs() const noexcept { return m_long_pairs; }
+    //! Positions the Verlet lists were built at (empty before the first build); part of the
+    //! integrator state for bitwise restarts.
+    RowMatrixX2 verlet_reference() const;
+    //! Rebuild the Verlet lists at these reference positions (empty: rebuild at the next step).
+    void set_verlet_reference(const RowMatrixX2& reference);
     //! Verlet-list rebuilds since construction.
     Index list_rebuilds() const noexcept { return m_rebuilds; }
 
 private:
     void evaluate(bool shepard);
     void update_verlet_list();
+    void build_verlet_lists(RowMatrixX2 reference);
     void pair_pass();
     template <KernelType K> void pair_pass_impl();
     void shepard_filter();

@@ -17,7 +17,7 @@ from ._core import (
     set_num_threads,
 )
 from .parallel import NumThreads
-from . import analysis, config, experiment, io, theory  # noqa: E402
+from . import analysis, checkpoint, config, experiment, io, theory  # noqa: E402
 from .experiment import equilibrate, oscillate  # noqa: E402
 
 __all__ = [
@@ -27,6 +27,7 @@ __all__ = [
     "NumericalError",
     "NumThreads",
     "analysis",
+    "checkpoint",
     "config",
     "equilibrate",
     "experiment",

@@ -11,13 +11,37 @@ __all__ = ["main"]
 
 
 def _cmd_run(args):
-    from .config import load_config
+    import signal
+
+    from .config import ConfigError, default_config, load_config
     from .runner import run_experiment
 
-    cfg = load_config(args.config, args.set or [])
+    if args.resume:
+        if args.config or args.set:
+            raise ConfigError("--resume continues a run with its stored configuration; give no CONFIG or --set")
+        cfg = default_config()
+        outdir = args.resume
+    else:
+        cfg = load_config(args.config, args.set or [])
+        outdir = args.output
     if args.threads is not None:
         cfg["output"]["threads"] = args.threads
-    out = run_experiment(cfg, args.output, progress=not args.quiet, log=(lambda *a: None) if args.quiet else print)
+    received = []
+
+    def on_signal(signum, frame):
+        received.append(signum)
+
+    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        out = run_experiment(cfg, outdir, progress=not args.quiet, log=(lambda *a: None) if args.quiet else print,
+                             stop=lambda: bool(received), resume=bool(args.resume))
+    finally:
+        for s, h in previous.items():
+            signal.signal(s, h)
+    if out["status"] == "interrupted":
+        print(f"vdwdrop run: stopped by signal at t = {out['time']:.2f}; {out['h5']} is closed and valid, "
+              f"checkpoint {out['checkpoint']}.\nresume with: vdwdrop run --resume {outdir}", file=sys.stderr)
+        return 128 + received[0] if received else 130
     print(out["summary"])
     print(f"wrote: {', '.join(out['files'])}")
     return 0
@@ -87,6 +111,7 @@ def build_parser():
     r.add_argument("-o", "--output", default="out", help="output directory (default: out)")
     r.add_argument("--threads", type=int, help="OpenMP threads")
     r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--resume", metavar="OUTDIR", help="continue the run in OUTDIR from its last checkpoint")
     r.set_defaults(func=_cmd_run)
 
     a = sub.add_parser("analyze", help="fit lambda(t) of a run file and print the summary")
@@ -114,23 +139,47 @@ def build_parser():
     return p
 
 
+def _is_entry_point() -> bool:
+    """True when this process is the `vdwdrop` command (python -m vdwdrop or the script)."""
+    main_mod = sys.modules.get("__main__")
+    spec = getattr(main_mod, "__spec__", None)
+    return (spec is not None and spec.name.startswith("vdwdrop")) or os.path.basename(sys.argv[0]) == "vdwdrop"
+
+
 def main(argv=None) -> int:
     from ._core import NumericalError
+    from .checkpoint import CheckpointError
     from .config import ConfigError
-    from .io import RunFileError
+    from .experiment import Interrupted
+    from .io import RunFileError, RunWriteError
 
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (ConfigError, RunFileError) as err:
+    except Interrupted as err:
+        print(f"vdwdrop {args.command}: {err}", file=sys.stderr)
+        return 130
+    except (ConfigError, RunFileError, CheckpointError) as err:
         print(f"vdwdrop {args.command}: error: {err}", file=sys.stderr)
         return 2
     except ValueError as err:
         print(f"vdwdrop {args.command}: error: {err}", file=sys.stderr)
         return 2
     except NumericalError as err:
-        print(f"vdwdrop {args.command}: numerical failure: {err}", file=sys.stderr)
+        outdir = (getattr(args, "resume", None) or getattr(args, "output", None)) if args.command == "run" else None
+        ck = os.path.join(outdir, "checkpoint.h5") if outdir else ""
+        where = f"; the last good checkpoint is {ck} (vdwdrop run --resume {outdir})" if ck and os.path.exists(ck) else ""
+        print(f"vdwdrop {args.command}: numerical failure: {err}{where}", file=sys.stderr)
         return 3
+    except OSError as err:
+        print(f"vdwdrop {args.command}: cannot write output: {err}; the last good checkpoint is kept "
+              f"(vdwdrop run --resume DIR once there is space)", file=sys.stderr)
+        if isinstance(err, RunWriteError) and __name__ != "__main__" and _is_entry_point():
+            # HDF5 cannot close a file whose writes failed and may crash trying at interpreter exit
+            sys.stderr.flush()
+            sys.stdout.flush()
+            os._exit(4)
+        return 4
     except KeyboardInterrupt:
         print(f"vdwdrop {args.command}: interrupted", file=sys.stderr)
         return 130

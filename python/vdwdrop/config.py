@@ -72,6 +72,7 @@ OPTIONS: list[Option] = [
     Option("model.shepard_every", int, 20, "steps", "Shepard density filter period (0 = off).", ">= 0", lambda v: v >= 0),
     Option("model.scheme", str, "leapfrog", "-", "Time integration scheme.", choices=("leapfrog", "predictor_corrector")),
     Option("model.dt", float, 0.005, "time", "Time step.", "> 0, below the stability limits", _pos),
+    Option("model.force_dt", bool, False, "-", "Run even when dt exceeds the stability limits of physics.md section 6 at the liquid density of drop.temperature (otherwise refused)."),
     Option("model.heat_regulariser", float, 0.01, "-", "eps in the heat-conduction denominator r^2 + eps h^2.", "> 0", _pos),
     Option("model.skin", float, 0.4, "length", "Verlet-list skin (speed only).", ">= 0", _nonneg),
     # drop: the initial lattice
@@ -103,6 +104,8 @@ OPTIONS: list[Option] = [
     Option("output.name", str, "run", "-", "Base name of the HDF5, XDMF and plot files."),
     Option("output.plots", bool, True, "-", "Write the PNG plots after the run."),
     Option("output.xdmf", bool, True, "-", "Write an XDMF file so ParaView opens the frames."),
+    Option("output.checkpoint_every", float, 20.0, "time", "Checkpoint interval in simulated time (0 = off).", ">= 0", _nonneg),
+    Option("output.checkpoint_wall", float, 600.0, "s", "Also checkpoint after this much wall time.", "> 0", _pos),
     Option("output.threads", int, 0, "-", "OpenMP threads (0 = the default).", ">= 0", lambda v: v >= 0),
 ]
 
@@ -178,6 +181,21 @@ def validate_config(cfg: dict) -> dict:
     d = out["drop"]
     if d["mass"] / d["spacing"] ** 2 >= 1.0 / b:
         raise ConfigError(f"'drop.spacing' = {d['spacing']} packs the lattice at density mass/spacing^2 >= 1/beta = {1 / b}")
+    if not m["force_dt"]:
+        from . import theory
+
+        T0 = d["temperature"]
+        Tc, rho_c, _ = theory.critical_point(m["alpha"], m["beta"], m["k"])
+        try:
+            rho_ref = theory.coexistence(T0, m["alpha"], m["beta"], m["k"])[0] if T0 < 0.98 * Tc else rho_c
+        except RuntimeError:
+            rho_ref = 0.99 / m["beta"]
+        lim = theory.stability_limits(rho_ref, T0, m["h"], m["alpha"], m["beta"], m["k"], m["xi"], m["kappa"], m["eta"])
+        if m["dt"] > lim["dt_max"]:
+            raise ConfigError(
+                f"'model.dt' = {m['dt']} is above the stability limit {lim['dt_max']:.4g} at the liquid density "
+                f"{rho_ref:.4g} and T = {T0} (acoustic {lim['acoustic']:.4g}, viscous {lim['viscous']:.4g}, "
+                f"conduction {lim['conduction']:.4g}); lower it or set model.force_dt = true")
     for t in out["experiment"]["shape_times"]:
         if t < 0:
             raise ConfigError(f"'experiment.shape_times' must hold times >= 0, got {t}")
@@ -264,4 +282,4 @@ def config_markdown() -> str:
 
 def integrator_kwargs(cfg: dict) -> dict:
     """Keyword arguments of vdwdrop.Integrator from the [model] section."""
-    return dict(cfg["model"])
+    return {k: v for k, v in cfg["model"].items() if k != "force_dt"}

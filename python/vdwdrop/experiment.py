@@ -26,10 +26,10 @@ import numpy as np
 
 from . import analysis
 from ._core import Drop, Integrator, __version__
-from .config import default_config, validate_config
+from .config import default_config, integrator_kwargs, validate_config
 from .io import TIMESERIES
 
-__all__ = ["equilibrate", "oscillate", "OscillationResult", "cache_directory", "equilibrium_key", "sample"]
+__all__ = ["Interrupted", "equilibrate", "oscillate", "OscillationResult", "cache_directory", "equilibrium_key", "sample"]
 
 
 def _progress(total, desc, enabled):
@@ -83,7 +83,11 @@ def _load_drop(path):
     return drop, info
 
 
-def equilibrate(cfg=None, *, progress=False, use_cache=None):
+class Interrupted(Exception):
+    """The run was asked to stop (SIGINT/SIGTERM) before it could checkpoint."""
+
+
+def equilibrate(cfg=None, *, progress=False, use_cache=None, stop=None):
     """Condense the lattice of ``cfg['drop']`` into a quasi-equilibrium circular drop.
 
     The thermostat holds T at drop.temperature; a strong damping carries the block through its
@@ -109,7 +113,7 @@ def equilibrate(cfg=None, *, progress=False, use_cache=None):
             warnings.warn(f"ignoring unreadable equilibrium cache {path}")
 
     drop = Drop.lattice(dr["nx"], dr["ny"], spacing=dr["spacing"], temperature=dr["temperature"], mass=dr["mass"])
-    kw = dict(cfg["model"], kgc=eq["kgc"], thermostat=dr["temperature"], damping=eq["damping_strong"])
+    kw = dict(integrator_kwargs(cfg), kgc=eq["kgc"], thermostat=dr["temperature"], damping=eq["damping_strong"])
     integ = Integrator(drop, **kw)
     dt = integ.dt
     bar = _progress(eq["t_max"], "equilibrate", progress)
@@ -120,6 +124,9 @@ def equilibrate(cfg=None, *, progress=False, use_cache=None):
         def advance(t_target):
             steps = int(round((t_target - integ.time) / dt))
             while steps > 0:
+                if stop is not None and stop():
+                    raise Interrupted(f"stopped during equilibration at t = {integ.time:.1f} "
+                                      "(equilibration is not checkpointed; it starts again next time)")
                 chunk = min(steps, 200)
                 t0 = integ.time
                 integ.run(chunk)
@@ -197,36 +204,53 @@ class OscillationResult:
     wall_seconds: float = 0.0
     particle_steps_per_second: float = 0.0
     integrator: object = None
+    completed: bool = False
 
 
-def oscillate(drop, cfg=None, *, writer=None, progress=False, keep_frames=None, stop=None):
+def oscillate(drop, cfg=None, *, writer=None, progress=False, keep_frames=None, stop=None,
+              checkpoint_path=None, resume=None):
     """Free oscillation (no thermostat, no damping) of ``drop`` for cfg['experiment']['t_end'].
 
     Samples the time series every ``sample_every`` steps and particle frames every ``frame_every``
     time units (and at the start and end). With ``writer`` (a vdwdrop.io.RunWriter) both are
     appended to the run file as they come; ``keep_frames`` keeps them in memory as well (default:
     when there is no writer). ``stop`` is an optional callable checked between chunks; when it
-    returns True the run ends early (the data so far are kept).
+    returns True the run ends early (the data so far are kept, and a checkpoint written).
+
+    With ``checkpoint_path``, a checkpoint is written every ``output.checkpoint_every`` time units
+    and ``output.checkpoint_wall`` wall seconds, and when the run stops early. ``resume`` (a dict
+    from vdwdrop.checkpoint.load_checkpoint) continues that run bitwise; ``drop`` is then ignored.
     """
+    from .checkpoint import restore_integrator, save_checkpoint
+    from .config import to_toml
+
     cfg = validate_config(cfg or default_config())
-    ex = cfg["experiment"]
+    ex, out = cfg["experiment"], cfg["output"]
     keep_frames = writer is None if keep_frames is None else keep_frames
-    integ = Integrator(drop, **cfg["model"])
-    rho_in, R = interior_density_and_radius(drop, ex["interior_radius"])
-    r_in = ex["interior_radius"] * R
+    if resume is not None:
+        drop, integ = restore_integrator(resume, lambda d: Integrator(d, **integrator_kwargs(cfg)))
+        r_in = float(resume["state"]["interior_radius"])
+    else:
+        integ = Integrator(drop, **integrator_kwargs(cfg))
+        rho_in, R = interior_density_and_radius(drop, ex["interior_radius"])
+        r_in = ex["interior_radius"] * R
     n = len(drop)
     dt = integ.dt
     total_steps = int(round(ex["t_end"] / dt))
     every = ex["sample_every"]
     frame_steps = int(round(ex["frame_every"] / dt)) if ex["frame_every"] > 0 else total_steps
     frame_steps = max(frame_steps, 1)
+    ck_steps = int(round(out["checkpoint_every"] / dt)) if out["checkpoint_every"] > 0 else 0
     result = OscillationResult(integrator=integ)
     buffer = {k: [] for k in TIMESERIES}
     series = {k: [] for k in TIMESERIES}
+    written = {"samples": 0, "frames": 0}
+    toml_text = to_toml(cfg)
 
     def flush():
         if writer is not None and buffer["time"]:
             writer.append_samples(buffer)
+        written["samples"] += len(buffer["time"])
         for k in TIMESERIES:
             series[k].extend(buffer[k])
             buffer[k].clear()
@@ -240,39 +264,65 @@ def oscillate(drop, cfg=None, *, writer=None, progress=False, keep_frames=None, 
         result.frame_times.append(integ.time)
         if writer is not None:
             writer.append_frame(integ.time, drop)
+        written["frames"] += 1
         if keep_frames:
             result.frames.append({k: np.array(getattr(drop, k)) for k in ("positions", "velocities", "density", "temperature")})
 
+    def checkpoint():
+        if checkpoint_path is None:
+            return
+        flush()
+        save_checkpoint(checkpoint_path, integ, drop, cfg, toml_text,
+                        {"interior_radius": r_in, "n_samples": written["samples"], "n_frames": written["frames"],
+                         "phase": "oscillate"})
+
+    if writer is not None:
+        writer.begin_appending()
     bar = _progress(ex["t_end"], "oscillate", progress)
+    if bar is not None and resume is not None:
+        bar.update(min(integ.time, ex["t_end"]))
     wall0 = _time.perf_counter()
-    record_sample()
-    record_frame()
-    last_flush = _time.perf_counter()
+    steps0 = integ.step_count
+    if resume is None:
+        record_sample()
+        record_frame()
+    else:
+        written["samples"] = int(resume["state"]["n_samples"])
+        written["frames"] = int(resume["state"]["n_frames"])
+    last_flush = last_ck = _time.perf_counter()
     try:
         while integ.step_count < total_steps:
-            to_sample = every - integ.step_count % every
-            to_frame = frame_steps - integ.step_count % frame_steps
-            chunk = min(to_sample, to_frame, total_steps - integ.step_count)
+            s0 = integ.step_count
+            bounds = [every - s0 % every, frame_steps - s0 % frame_steps, total_steps - s0]
+            if ck_steps:
+                bounds.append(ck_steps - s0 % ck_steps)
             t0 = integ.time
-            integ.run(chunk)
-            if integ.step_count % every == 0 or integ.step_count == total_steps:
+            integ.run(min(bounds))
+            s1 = integ.step_count
+            if s1 % every == 0 or s1 == total_steps:
                 record_sample()
-            if integ.step_count % frame_steps == 0 or integ.step_count == total_steps:
+            if s1 % frame_steps == 0 or s1 == total_steps:
                 record_frame()
-            if _time.perf_counter() - last_flush > 5.0:
+            now = _time.perf_counter()
+            if (ck_steps and s1 % ck_steps == 0 and s1 < total_steps) or now - last_ck > out["checkpoint_wall"]:
+                checkpoint()
+                last_ck = now
+            elif now - last_flush > 5.0:
                 flush()
-                last_flush = _time.perf_counter()
+                last_flush = now
             if bar is not None:
                 _tick(bar, integ.time - t0)
-                rate = n * integ.step_count / max(_time.perf_counter() - wall0, 1e-9)
+                rate = n * (integ.step_count - steps0) / max(_time.perf_counter() - wall0, 1e-9)
                 bar.set_postfix_str(f"{rate:.3g} particle-steps/s")
             if stop is not None and stop():
+                checkpoint()
                 break
     finally:
         flush()
         if bar is not None:
             bar.close()
         result.wall_seconds = _time.perf_counter() - wall0
-        result.particle_steps_per_second = n * integ.step_count / max(result.wall_seconds, 1e-9)
+        result.particle_steps_per_second = n * (integ.step_count - steps0) / max(result.wall_seconds, 1e-9)
         result.timeseries = {k: np.asarray(v, dtype=float) for k, v in series.items()}
+        result.completed = integ.step_count >= total_steps
     return result

@@ -32,11 +32,33 @@ TIMESERIES = [
 ]
 FRAME_FIELDS = {"positions": 2, "velocities": 2, "density": 0, "temperature": 0}
 
-__all__ = ["SCHEMA", "TIMESERIES", "RunWriter", "RunFile", "open_run", "write_xdmf", "RunFileError", "git_commit"]
+__all__ = ["SCHEMA", "TIMESERIES", "RunWriteError", "RunWriter", "RunFile", "open_run", "write_xdmf", "RunFileError", "git_commit"]
 
 
 class RunFileError(ValueError):
     """A file that is not a readable vdwdrop run file."""
+
+
+class RunWriteError(OSError):
+    """Writing the run file failed (a full disk, a file-size limit, a lost mount)."""
+
+
+def _guard_writes(method):
+    """Turn HDF5 write failures (h5py raises RuntimeError or OSError) into RunWriteError; after one,
+    the writer touches the file no more."""
+
+    def wrapped(self, *args, **kwargs):
+        if self.failed:
+            raise RunWriteError(f"{self.path}: an earlier write failed")
+        try:
+            return method(self, *args, **kwargs)
+        except (RuntimeError, OSError) as err:
+            self.failed = True
+            raise RunWriteError(f"cannot write {self.path}: {err}".split(", filename")[0]) from None
+
+    wrapped.__name__ = method.__name__
+    wrapped.__doc__ = method.__doc__
+    return wrapped
 
 
 def git_commit() -> str:
@@ -56,14 +78,51 @@ def _now() -> str:
     return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
 
 
+def _open_for_append(path):
+    """Open a run file to continue it. A file whose SWMR writer was killed keeps HDF5's 'open for
+    writing' flag; it is then rewritten from a SWMR read (what h5clear would clear)."""
+    try:
+        return h5py.File(path, "a", libver="latest")
+    except OSError:
+        tmp = path + ".recover"
+        with h5py.File(path, "r", swmr=True) as src, h5py.File(tmp, "w", libver="latest") as dst:
+            for k, v in src.attrs.items():
+                dst.attrs[k] = v
+            for name in src:
+                src.copy(src[name], dst, name=name)
+            # growing datasets must stay resizable: copy keeps maxshape and chunks
+        os.replace(tmp, path)
+        return h5py.File(path, "a", libver="latest")
+
+
+def _open_for_read(path):
+    try:
+        return h5py.File(path, "r")
+    except FileNotFoundError:
+        raise
+    except OSError as first:
+        try:
+            return h5py.File(path, "r", swmr=True)  # a run file whose SWMR writer was killed
+        except (OSError, RuntimeError):
+            raise first from None
+
+
 class RunWriter:
     """Writes one run file incrementally; every append is flushed, so a killed run leaves a file that
-    opens and holds what was written before."""
+    opens and holds what was written before.
+
+    After :meth:`begin_appending` the file is in HDF5's single-writer/multiple-reader mode: only the
+    time series and frames grow, and the file stays consistent for readers (and after a SIGKILL)."""
 
     def __init__(self, path, config_toml: str, config: dict, n_particles: int, mode="w"):
         self.path = os.fspath(path)
         self.n = int(n_particles)
-        self.f = h5py.File(self.path, mode)
+        self.swmr = False
+        self.failed = False
+        self.f = _open_for_append(self.path) if mode == "a" else h5py.File(self.path, mode, libver="latest")
+        if mode == "a" and self.f.attrs.get("schema") != SCHEMA:
+            self.f.close()
+            raise RunFileError(f"{self.path}: not a vdwdrop run file to continue")
         if mode == "w":
             a = self.f.attrs
             b = build_info()
@@ -91,6 +150,26 @@ class RunWriter:
             self.f.create_group("analysis")
         self.f.flush()
 
+    @_guard_writes
+    def truncate(self, n_samples: int, n_frames: int):
+        """Cut the time series and frames back to a checkpoint's counts (restarts)."""
+        for name in TIMESERIES:
+            self.f["timeseries"][name].resize((n_samples,))
+        fr = self.f["frames"]
+        for name in ["time", *FRAME_FIELDS]:
+            fr[name].resize((n_frames,) + fr[name].shape[1:])
+        self.f.attrs["status"] = "running"
+        self.f.attrs["finished"] = ""
+        self.f.flush()
+
+    @_guard_writes
+    def begin_appending(self):
+        """Switch to SWMR mode: from here on only append_samples and append_frame."""
+        self.f.flush()
+        self.f.swmr_mode = True
+        self.swmr = True
+
+    @_guard_writes
     def write_equilibrium(self, drop, info: dict):
         g = self.f.require_group("equilibrium")
         for name in ("positions", "velocities", "density", "temperature", "mass"):
@@ -101,6 +180,7 @@ class RunWriter:
             g.attrs[k] = v
         self.f.flush()
 
+    @_guard_writes
     def append_samples(self, samples: dict):
         """Append equal-length arrays for every TIMESERIES name."""
         ts = self.f["timeseries"]
@@ -112,6 +192,7 @@ class RunWriter:
             d[n0:] = np.asarray(samples[name], dtype=float)
         self.f.flush()
 
+    @_guard_writes
     def append_frame(self, time: float, drop):
         fr = self.f["frames"]
         n0 = fr["time"].shape[0]
@@ -123,6 +204,7 @@ class RunWriter:
             d[n0] = np.asarray(getattr(drop, name))
         self.f.flush()
 
+    @_guard_writes
     def write_analysis(self, results: dict):
         g = self.f["analysis"]
         for k, v in results.items():
@@ -130,7 +212,13 @@ class RunWriter:
         self.f.flush()
 
     def close(self, status="completed"):
+        if self.failed:  # leave a broken file alone: HDF5 cannot finish it, and trying can crash
+            return
         if self.f.id.valid:
+            if self.swmr:  # attributes cannot change in SWMR mode: reopen to set them
+                self.f.close()
+                self.f = h5py.File(self.path, "a", libver="latest")
+                self.swmr = False
             self.f.attrs["finished"] = _now()
             self.f.attrs["status"] = status
             self.f.close()
@@ -149,10 +237,10 @@ class RunFile:
     def __init__(self, path):
         self.path = os.fspath(path)
         try:
-            f = h5py.File(self.path, "r")
+            f = _open_for_read(self.path)
         except FileNotFoundError:
             raise RunFileError(f"{self.path}: no such file") from None
-        except OSError as err:
+        except (OSError, RuntimeError) as err:
             raise RunFileError(f"{self.path}: not a readable HDF5 file (truncated or foreign?): {err}") from None
         with f:
             schema = f.attrs.get("schema", None)

@@ -55,10 +55,13 @@ def analyze_run(h5_path, write=True) -> dict:
     res["energy_drift"] = float((e[-1] - e[0]) / abs(e[0])) if len(e) > 1 else math.nan
     res["t_end"] = float(t[-1]) if len(t) else math.nan
     if write:
-        with h5py.File(h5_path, "a") as f:
-            g = f.require_group("analysis")
-            for k, v in res.items():
-                g.attrs[k] = v
+        try:
+            with h5py.File(h5_path, "a") as f:
+                g = f.require_group("analysis")
+                for k, v in res.items():
+                    g.attrs[k] = v
+        except OSError as err:  # e.g. a file whose writer was killed: analyse, do not store
+            res["not_stored"] = f"results not stored in the file: {err}"
     return res
 
 
@@ -91,31 +94,59 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
     return "\n".join(lines)
 
 
-def run_experiment(cfg, outdir, *, progress=True, log=print, stop=None) -> dict:
-    """Run the experiment of ``cfg`` into ``outdir``: <name>.h5, .xdmf, PNG plots and summary.txt."""
-    cfg = validate_config(cfg)
+def run_experiment(cfg, outdir, *, progress=True, log=print, stop=None, resume=False) -> dict:
+    """Run the experiment of ``cfg`` into ``outdir``: <name>.h5, .xdmf, PNG plots and summary.txt.
+
+    A checkpoint ``outdir/checkpoint.h5`` is kept while the free run is under way (removed when it
+    completes). ``resume=True`` continues from it, with the configuration stored there (``cfg`` may
+    then only change output.threads). ``stop`` is polled between chunks: when it returns True the run
+    checkpoints, closes its file as 'interrupted' and returns.
+    """
+    from .checkpoint import load_checkpoint
+
     wall0 = _time.perf_counter()
+    ck_path = os.path.join(outdir, "checkpoint.h5")
+    ck = None
+    if resume:
+        ck = load_checkpoint(ck_path)
+        threads = cfg["output"]["threads"] if cfg else 0
+        cfg = validate_config(ck["config"])
+        if threads:
+            cfg["output"]["threads"] = threads
+    cfg = validate_config(cfg)
     if cfg["output"]["threads"] > 0:
         set_num_threads(cfg["output"]["threads"])
     os.makedirs(outdir, exist_ok=True)
     name = cfg["output"]["name"]
     h5 = os.path.join(outdir, f"{name}.h5")
-    drop, info = equilibrate(cfg, progress=progress)
-    log(f"equilibrium drop: t = {info['time']:.0f}{' (cached)' if info['cached'] else ''}, interior density "
-        f"{info['interior_density']:.5f}, radius {info['radius']:.3f}, settled = {info['settled']}")
-    writer = RunWriter(h5, to_toml(cfg), cfg, len(drop))
+    if ck is None:
+        drop, info = equilibrate(cfg, progress=progress, stop=stop)
+        log(f"equilibrium drop: t = {info['time']:.0f}{' (cached)' if info['cached'] else ''}, interior density "
+            f"{info['interior_density']:.5f}, radius {info['radius']:.3f}, settled = {info['settled']}")
+        writer = RunWriter(h5, to_toml(cfg), cfg, len(drop))
+    else:
+        drop = None
+        writer = RunWriter(h5, to_toml(cfg), cfg, len(ck["drop"]["mass"]), mode="a")
+        writer.truncate(int(ck["state"]["n_samples"]), int(ck["state"]["n_frames"]))
+        log(f"resuming from {ck_path} at t = {ck['time']:.2f} (step {ck['step']})")
     status = "completed"
     try:
-        writer.write_equilibrium(drop, info)
-        drop.deform(cfg["experiment"]["aspect_ratio"])
-        oscillate(drop, cfg, writer=writer, progress=progress, stop=stop)
-        if stop is not None and stop():
+        if ck is None:
+            writer.write_equilibrium(drop, info)
+            drop.deform(cfg["experiment"]["aspect_ratio"])
+        result = oscillate(drop, cfg, writer=writer, progress=progress, stop=stop, checkpoint_path=ck_path, resume=ck)
+        if not result.completed:
             status = "interrupted"
     except BaseException as err:
         status = f"failed: {err}"
         raise
     finally:
         writer.close(status)
+    if status == "interrupted":
+        return {"h5": h5, "files": [h5, ck_path], "analysis": {}, "status": status, "checkpoint": ck_path,
+                "time": result.integrator.time, "summary": "", "wall_seconds": _time.perf_counter() - wall0}
+    if os.path.exists(ck_path):
+        os.remove(ck_path)
     res = analyze_run(h5)
     files = [h5]
     if cfg["output"]["xdmf"]:

@@ -22,6 +22,7 @@ __all__ = [
     "rayleigh_frequency",
     "viscous_damping",
     "linear_period",
+    "stability_limits",
 ]
 
 
@@ -101,3 +102,24 @@ def linear_period(sigma, rho, R, eta=0.0):
     if g >= w:
         return math.inf
     return 2.0 * math.pi / math.sqrt(w * w - g * g)
+
+
+def stability_limits(rho, T, h=1.35, alpha=2.0, beta=0.5, k=1.0, xi=2.0, kappa=5.0, eta=1.0):
+    """Time-step limits of physics.md section 6 at density rho and temperature T.
+
+    acoustic 0.25 h / c with the adiabatic sound speed of the repulsive pressure,
+    c^2 = k T (1 + k / c_v) / (1 - b rho)^2 (c_v = xi k / 2); viscous 0.125 h^2 rho / eta;
+    conduction 0.125 h^2 rho c_v / kappa. Returns a dict with the three and their minimum.
+    """
+    if not 0 < rho < 1.0 / beta:
+        raise ValueError(f"density must lie in (0, 1/beta = {1.0 / beta}), got {rho}")
+    cv = 0.5 * xi * k
+    c = math.sqrt(max(k * T * (1.0 + k / cv), 1e-300)) / (1.0 - beta * rho)
+    out = {
+        "sound_speed": c,
+        "acoustic": 0.25 * h / c,
+        "viscous": 0.125 * h * h * rho / eta if eta > 0 else math.inf,
+        "conduction": 0.125 * h * h * rho * cv / kappa if kappa > 0 else math.inf,
+    }
+    out["dt_max"] = min(out["acoustic"], out["viscous"], out["conduction"])
+    return out
