@@ -14,7 +14,7 @@ import os
 import h5py
 import numpy as np
 
-from ._core import Drop
+from ._core import Drop, __version__, build_info
 
 SCHEMA = "vdwdrop-checkpoint/1"
 
@@ -32,6 +32,9 @@ def save_checkpoint(path, integ, drop, config: dict, config_toml: str, state: di
     acc, drho, dT = integ.derivatives()
     with h5py.File(tmp, "w") as f:
         f.attrs["schema"] = SCHEMA
+        f.attrs["vdwdrop_version"] = __version__
+        f.attrs["compiler"] = build_info()["compiler"]
+        f.attrs["flags"] = build_info()["flags"]
         f.attrs["config_json"] = json.dumps(config)
         f.attrs["config_toml"] = config_toml
         g = f.create_group("drop")
