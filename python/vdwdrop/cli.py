@@ -88,6 +88,15 @@ def _cmd_info(args):
     return 0
 
 
+def _cmd_sweep(args):
+    from .sweep import run_sweep
+
+    out = run_sweep(args.file, args.output, workers=args.workers, scheduler=args.scheduler, progress=not args.quiet)
+    failed = [r for r in out["rows"] if r["status"] == "failed"]
+    print(f"{len(out['rows'])} runs, {len(failed)} failed; table: {out['csv']}, {out['h5']}")
+    return 1 if failed else 0
+
+
 def _cmd_config(args):
     from .config import config_markdown, default_config, load_config, to_toml
 
@@ -130,6 +139,16 @@ def build_parser():
     i = sub.add_parser("info", help="what a run file holds and how it was made")
     i.add_argument("file", help="RUN.h5")
     i.set_defaults(func=_cmd_info)
+
+    sw = sub.add_parser("sweep", help="run a grid or list of runs over config keys; one table of results",
+                        description="Run the sweep of SWEEP.toml (see vdwdrop.sweep) in parallel processes, or "
+                                    "on a Dask distributed cluster with --scheduler. Completed runs are skipped.")
+    sw.add_argument("file", help="SWEEP.toml")
+    sw.add_argument("-o", "--output", default="sweep", help="output directory (default: sweep)")
+    sw.add_argument("--workers", type=int, help="local worker processes (default: one per core, at most one per run)")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address, e.g. tcp://127.0.0.1:8786")
+    sw.add_argument("-q", "--quiet", action="store_true")
+    sw.set_defaults(func=_cmd_sweep)
 
     c = sub.add_parser("config", help="print the resolved configuration as TOML (or the reference as Markdown)")
     c.add_argument("config", nargs="?")

@@ -1,0 +1,80 @@
+"""Sweeps in local processes and on a Dask LocalCluster (loopback), with a failing run."""
+
+import csv
+
+import h5py
+import numpy as np
+import pytest
+
+from vdwdrop import cli, config, sweep
+
+SWEEP = """
+[sweep]
+name = "small"
+set = ["drop.nx=12", "drop.ny=12", "equilibrate.t_min=4", "equilibrate.t_max=8", "experiment.t_end=40",
+       "experiment.frame_every=20", "output.plots=false", "output.xdmf=false", "equilibrate.cache_dir='{cache}'"]
+
+[grid]
+"experiment.aspect_ratio" = [1.5, 2.5]
+
+[[runs]]
+"experiment.aspect_ratio" = 2.0
+"model.dt" = 0.2
+"model.force_dt" = true
+"""
+
+
+@pytest.fixture
+def sweep_file(tmp_path):
+    p = tmp_path / "sweep.toml"
+    p.write_text(SWEEP.replace("{cache}", str(tmp_path / "cache")))
+    return p
+
+
+def check_table(out, n=3):
+    with open(out / "small.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == n
+    status = {r["run"]: r["status"] for r in rows}
+    assert status["aspect_ratio=1.5"] in ("completed", "done (skipped)")
+    assert status["aspect_ratio=2.5"] in ("completed", "done (skipped)")
+    failed = [r for r in rows if r["status"] == "failed"]
+    assert len(failed) == 1 and "NumericalError" in failed[0]["error"]
+    good = {r["run"]: float(r["period"]) for r in rows if r["status"] != "failed"}
+    assert all(np.isfinite(v) and v > 0 for v in good.values())
+    with h5py.File(out / "small.h5", "r") as f:
+        assert f.attrs["schema"] == "vdwdrop-sweep/1" and f["period"].shape == (n,)
+    return good
+
+
+def test_sweep_in_local_processes_records_failure_and_skips_done_runs(sweep_file, tmp_path, capsys):
+    out = tmp_path / "out"
+    assert cli.main(["sweep", str(sweep_file), "-o", str(out), "--workers", "2", "-q"]) == 1  # one run failed
+    first = check_table(out)
+    assert (out / "aspect_ratio=2.0,dt=0.2,force_dt=True" / "error.txt").exists()
+    res = sweep.run_sweep(sweep_file, out, workers=1, progress=False)
+    skipped = [r for r in res["rows"] if r["status"] == "done (skipped)"]
+    assert len(skipped) == 2
+    assert check_table(out) == first  # the same results, read back from the run files
+
+
+def test_sweep_on_a_dask_local_cluster(sweep_file, tmp_path):
+    import distributed  # installed by make test
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, host="127.0.0.1", processes=True,
+                                  dashboard_address=None) as cluster:
+        res = sweep.run_sweep(sweep_file, tmp_path / "dask", scheduler=cluster.scheduler_address, progress=False)
+    assert len(res["rows"]) == 3
+    check_table(tmp_path / "dask")
+
+
+def test_bad_sweep_files(tmp_path):
+    p = tmp_path / "bad.toml"
+    p.write_text('[grid]\n"model.eat" = [1, 2]\n')
+    with pytest.raises(config.ConfigError, match="did you mean 'model.eta'"):
+        sweep.load_sweep(p)
+    p.write_text('[grid]\n"model.eta" = 1\n')
+    with pytest.raises(config.ConfigError, match="non-empty list"):
+        sweep.load_sweep(p)
+    p.write_text('[sweep]\nname = "x"\n')
+    with pytest.raises(config.ConfigError, match="no runs"):
+        sweep.load_sweep(p)
