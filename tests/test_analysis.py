@@ -72,3 +72,27 @@ def test_linear_theory_formulas():
     assert analysis.reynolds_number(rho, sigma, R, eta) == pytest.approx(math.sqrt(rho * sigma * R))
     assert analysis.equivalent_radius(2500, 1.894427) == pytest.approx(20.50, abs=0.01)
     assert theory.rayleigh_frequency(1.0, 1.0, 1.0, mode=3) == pytest.approx(math.sqrt(24))
+
+
+def test_clustering_index_of_lattice_and_paired_lattice():
+    g = np.arange(30) * 0.75
+    lattice = np.stack(np.meshgrid(g, g), axis=-1).reshape(-1, 2)
+    assert analysis.clustering_index(lattice) == 0.0
+    paired = np.concatenate([lattice, lattice + [0.1, 0.0]])  # every particle has a partner 0.1 away
+    assert analysis.clustering_index(paired) == 1.0
+    half = np.concatenate([lattice, lattice[: len(lattice) // 2] + [0.05, 0.05]])
+    assert analysis.clustering_index(half) == pytest.approx(2 * (len(lattice) // 2) / len(half))
+    np.testing.assert_allclose(analysis.nearest_neighbour_distances(lattice), 0.75)
+
+
+def test_laplace_fit_recovers_sigma_from_synthetic_drops():
+    rng = np.random.default_rng(3)
+    R = np.array([11.6, 15.4, 20.5, 24.6, 30.8])
+    sigma, c = 3.9, -0.05
+    err = np.full(R.shape, 0.004)
+    dp = sigma / R + c + rng.normal(0, 0.004, R.shape)
+    fit = analysis.laplace_fit(R, dp, err)
+    assert abs(fit["sigma"] - sigma) < 4 * fit["sigma_err"] and fit["sigma_err"] < 0.3
+    assert abs(fit["offset"] - c) < 4 * fit["offset_err"]
+    with pytest.raises(ValueError, match="three drops"):
+        analysis.laplace_fit(R[:2], dp[:2])

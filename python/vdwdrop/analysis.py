@@ -17,7 +17,8 @@ from . import theory
 __all__ = [
     "centre_of_mass", "second_moments", "aspect_ratio_fixed", "aspect_ratio_principal",
     "equivalent_radius", "interior_mask", "roundness", "fit_oscillation", "damped_cosine",
-    "surface_tension_laplace", "reynolds_number", "linear_theory",
+    "surface_tension_laplace", "reynolds_number", "linear_theory", "nearest_neighbour_distances",
+    "clustering_index", "laplace_fit",
 ]
 
 
@@ -160,3 +161,45 @@ def linear_theory(sigma, density, radius, eta):
         "gamma2": theory.viscous_damping(eta, density, radius),
         "period": theory.linear_period(sigma, density, radius, eta),
     }
+
+
+def nearest_neighbour_distances(x):
+    """Distance from every particle to its nearest neighbour, shape (N,)."""
+    from scipy.spatial import cKDTree
+
+    x = np.asarray(x, dtype=float)
+    if len(x) < 2:
+        raise ValueError("nearest-neighbour distances need at least two particles")
+    d, _ = cKDTree(x).query(x, k=2)
+    return d[:, 1]
+
+
+def clustering_index(x, spacing=None, fraction=0.5):
+    """Fraction of particles whose nearest neighbour is closer than ``fraction`` of the mean spacing.
+
+    The mean spacing defaults to sqrt(A / N) with A the area of the convex hull: 0 for a lattice,
+    1 for a lattice of pairs, the measure of the paired-particle (tensile-instability) clustering
+    of the cubic-spline kernel (paper Fig. 2).
+    """
+    x = np.asarray(x, dtype=float)
+    if spacing is None:
+        from scipy.spatial import ConvexHull
+
+        spacing = math.sqrt(ConvexHull(x).volume / len(x))
+    return float(np.mean(nearest_neighbour_distances(x) < fraction * spacing))
+
+
+def laplace_fit(radius, pressure_jump, pressure_err=None):
+    """Fit Laplace's law in 2D, dp = sigma / R + c, over drops of several sizes.
+
+    Returns sigma and the offset c (the discretisation's bulk-pressure offset) with one-sigma
+    uncertainties from the weighted least-squares covariance.
+    """
+    R = np.asarray(radius, dtype=float)
+    dp = np.asarray(pressure_jump, dtype=float)
+    if R.shape != dp.shape or R.ndim != 1 or len(R) < 3:
+        raise ValueError("laplace_fit needs matching 1D arrays of at least three drops")
+    w = None if pressure_err is None else 1.0 / np.asarray(pressure_err, dtype=float)
+    coef, cov = np.polyfit(1.0 / R, dp, 1, w=w, cov="unscaled" if w is not None else True)
+    err = np.sqrt(np.diag(cov))
+    return {"sigma": float(coef[0]), "sigma_err": float(err[0]), "offset": float(coef[1]), "offset_err": float(err[1])}
