@@ -97,6 +97,14 @@ def _cmd_sweep(args):
     return 1 if failed else 0
 
 
+def _cmd_paper(args):
+    from .paper import reproduce
+
+    report = reproduce(args.output, quick=args.quick, workers=args.workers)
+    print(f"report: {report}")
+    return 0
+
+
 def _cmd_config(args):
     from .config import config_markdown, default_config, load_config, to_toml
 
@@ -149,6 +157,12 @@ def build_parser():
     sw.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address, e.g. tcp://127.0.0.1:8786")
     sw.add_argument("-q", "--quiet", action="store_true")
     sw.set_defaults(func=_cmd_sweep)
+
+    pp = sub.add_parser("paper", help="regenerate the paper's results and check its claims (REPORT.md)")
+    pp.add_argument("-o", "--output", default="paper", help="output directory (default: paper)")
+    pp.add_argument("--quick", action="store_true", help="reduced version: 400 particles, t = 150 (minutes)")
+    pp.add_argument("--workers", type=int, help="local worker processes")
+    pp.set_defaults(func=_cmd_paper)
 
     c = sub.add_parser("config", help="print the resolved configuration as TOML (or the reference as Markdown)")
     c.add_argument("config", nargs="?")
