@@ -78,3 +78,20 @@ def test_bad_sweep_files(tmp_path):
     p.write_text('[sweep]\nname = "x"\n')
     with pytest.raises(config.ConfigError, match="no runs"):
         sweep.load_sweep(p)
+
+
+def test_paper_claims_are_judged_from_the_table():
+    from vdwdrop.paper import GRID_LAMBDA, _claims
+
+    table = {}
+    for k, lam in enumerate(GRID_LAMBDA):
+        for eta in (1.0, 0.1):
+            table[(lam, eta)] = {"amplitude": 0.4 * (k + 1) + (0.1 if eta == 0.1 else 0.0),
+                                 "damping": 0.04 if eta == 1.0 else 0.01,
+                                 "period": 50 + k - (1 if eta == 0.1 and k == 0 else 0)}
+    verdicts = {c: v for c, _, v in _claims(table)}
+    assert verdicts["larger Re (eta 0.1 vs 1) gives a larger amplitude"] == "holds"
+    assert verdicts["larger Re gives weaker damping"] == "holds"
+    assert verdicts["larger Re gives a longer period"] == "does not hold"
+    assert verdicts["larger lambda0 gives a longer period (eta = 1.0)"] == "holds"
+    assert _claims({})[0][2] == "not measurable"
