@@ -273,14 +273,15 @@ int main(int argc, char** argv)
         const double t_steps = omp_get_wtime() - t0;
         const PhaseTimes& ph = integ.phase_times();
         const double per_step = o.steps > 0 ? t_steps / double(o.steps) : 0;
-        const double floor_step = t_bare_short + t_bare_long;
+        // The floor over the integrator's own Verlet lists (what a step must at least sweep).
+        const double floor_step = best_of(o.repetitions, [&] { sink += integ.bare_sweep(); });
         const BuildInfo b = build_info();
 
         std::printf("{\"particles\": %lld, \"threads\": %d, \"repetitions\": %d, \"steps\": %lld, \"kernel\": \"%s\", "
                     "\"short_pairs\": %lld, \"long_pairs\": %lld, "
                     "\"seconds_neighbour_build\": %.6g, \"seconds_density_short\": %.6g, \"seconds_density_long\": %.6g, "
                     "\"pairs_per_second_density_short\": %.6g, \"pairs_per_second_density_long\": %.6g, "
-                    "\"seconds_bare_short\": %.6g, \"seconds_bare_long\": %.6g, "
+                    "\"seconds_bare_short\": %.6g, \"seconds_bare_long\": %.6g, \"seconds_bare_verlet\": %.6g, "
                     "\"seconds_steps\": %.6g, \"seconds_per_step\": %.6g, \"particle_steps_per_second\": %.6g, "
                     "\"pairs_per_second_short\": %.6g, \"pairs_per_second_long\": %.6g, "
                     "\"step_over_bare_floor\": %.4g, "
@@ -288,7 +289,7 @@ int main(int argc, char** argv)
                     "\"version\": \"%s\", \"compiler\": \"%s\", \"flags\": \"%s\", \"checksum\": %.6g}\n",
                     (long long)n, get_num_threads(), o.repetitions, (long long)o.steps, o.kernel.c_str(),
                     (long long)short_pairs, (long long)long_pairs, t_build, t_sum_short, t_sum_long,
-                    double(short_pairs) / t_sum_short, double(long_pairs) / t_sum_long, t_bare_short, t_bare_long,
+                    double(short_pairs) / t_sum_short, double(long_pairs) / t_sum_long, t_bare_short, t_bare_long, floor_step,
                     t_steps, per_step, per_step > 0 ? double(n) / per_step : 0.0,
                     per_step > 0 ? double(integ.short_pairs()) / per_step : 0.0,
                     per_step > 0 ? double(integ.long_pairs()) / per_step : 0.0,

@@ -326,6 +326,47 @@ template <KernelType K> void Integrator::pair_pass_impl()
     m_long_pairs = long_pairs;
 }
 
+Real Integrator::bare_sweep() const
+{
+    if (!m_vl_valid) return 0;
+    switch (m_kernel.type()) {
+    case KernelType::Hyperbolic: return bare_sweep_impl<KernelType::Hyperbolic>();
+    case KernelType::CubicSpline: return bare_sweep_impl<KernelType::CubicSpline>();
+    case KernelType::WendlandC2: return bare_sweep_impl<KernelType::WendlandC2>();
+    }
+    return 0;
+}
+
+template <KernelType K> Real Integrator::bare_sweep_impl() const
+{
+    using Shape = KernelShape<K>;
+    const Real* x = m_drop.positions().data();
+    const Index n = m_drop.size();
+    const Real ihs = m_kernel.inv_h(), ihl = m_kernel_long.inv_h();
+    Real total = 0;
+#pragma omp parallel for schedule(static) reduction(+ : total)
+    for (Index i = 0; i < n; ++i) {
+        const Real xi = x[2 * i], yi = x[2 * i + 1];
+        Real s = 0;
+        const Index sb = m_nb_start[static_cast<std::size_t>(i)], se = m_nb_start[static_cast<std::size_t>(i) + 1];
+#pragma omp simd reduction(+ : s)
+        for (Index p = sb; p < se; ++p) {
+            const std::int32_t j = m_nb_j[static_cast<std::size_t>(p)];
+            const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
+            s += Shape::df(std::sqrt(dx * dx + dy * dy) * ihs);
+        }
+        const Index lb = m_vl_start[static_cast<std::size_t>(i)], le = m_vl_start[static_cast<std::size_t>(i) + 1];
+#pragma omp simd reduction(+ : s)
+        for (Index p = lb; p < le; ++p) {
+            const std::int32_t j = m_vl_j[static_cast<std::size_t>(p)];
+            const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
+            s += Shape::df(std::sqrt(dx * dx + dy * dy) * ihl);
+        }
+        total += s;
+    }
+    return total;
+}
+
 void Integrator::shepard_filter()
 {
     // rho_i <- sum_j m_j W_ij / sum_j (m_j / rho_j) W_ij, self included.

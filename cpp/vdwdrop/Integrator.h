@@ -113,6 +113,9 @@ public:
     RowMatrixX2 verlet_reference() const;
     //! Rebuild the Verlet lists at these reference positions (empty: rebuild at the next step).
     void set_verlet_reference(const RowMatrixX2& reference);
+    //! The floor any implementation of the model pays: one sweep over the current Verlet lists
+    //! computing only distances and dW/dr (short and long), summed. Returns the sum (for the bench).
+    Real bare_sweep() const;
     //! Verlet-list rebuilds since construction.
     Index list_rebuilds() const noexcept { return m_rebuilds; }
 
@@ -122,6 +125,7 @@ private:
     void build_verlet_lists(RowMatrixX2 reference);
     void pair_pass();
     template <KernelType K> void pair_pass_impl();
+    template <KernelType K> Real bare_sweep_impl() const;
     void shepard_filter();
     void density_pass();
     void force_pass();
