@@ -400,11 +400,9 @@ void Integrator::density_pass()
     const bool kgc = m_p.kgc;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
-        // A_i = sum_j V_j grad_i W_ij (x) x_ji;  B_i = sum_j V_j u_ji (x) grad_i W_ij;
-        // C_i = sum_j m_j u_ij (x) grad_i W_ij.
+        // A_i = sum_j V_j grad_i W_ij (x) x_ji;  B_i = sum_j V_j u_ji (x) grad_i W_ij.
         Real a00 = 0, a01 = 0, a10 = 0, a11 = 0;
         Real b00 = 0, b01 = 0, b10 = 0, b11 = 0;
-        Real c00 = 0, c01 = 0, c10 = 0, c11 = 0;
         const Real uix = u(i, 0), uiy = u(i, 1);
         for (Index p = m_nb_start[static_cast<std::size_t>(i)]; p < m_nb_start[static_cast<std::size_t>(i) + 1]; ++p) {
             const std::size_t q = static_cast<std::size_t>(p);
@@ -421,20 +419,14 @@ void Integrator::density_pass()
             b01 += V * ujx * gy;
             b10 += V * ujy * gx;
             b11 += V * ujy * gy;
-            c00 -= m[j] * ujx * gx;
-            c01 -= m[j] * ujx * gy;
-            c10 -= m[j] * ujy * gx;
-            c11 -= m[j] * ujy * gy;
         }
-        Mat2 A, B, C;
+        Mat2 A, B;
         A << a00, a01, a10, a11;
         B << b00, b01, b10, b11;
-        C << c00, c01, c10, c11;
         const Mat2 L = kgc ? correction_from(A, m_p.kgc_none, m_p.kgc_full) : Mat2::Identity();
-        // Corrected velocity gradient (grad u)_i = B_i L_i^T.
+        // Corrected velocity gradient (grad u)_i = B_i L_i^T (drho/dt comes in the force pass,
+        // with the symmetric G_ij of the momentum equation).
         const Mat2 J = B * L.transpose();
-        const Real drho = (L.array() * C.array()).sum();
-        (void)drho;
         // tau = eta (J + J^T) + (zeta - eta) tr(J) I;  S = -p I + tau;  P = S / rho^2,
         // with the repulsive pressure p = rho k T / (1 - b rho) (physics.md section 3).
         const Real pr = rho[i] * k * T[i] / (1 - b * rho[i]);
