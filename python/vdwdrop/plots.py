@@ -17,6 +17,14 @@ from .io import RunFile  # noqa: E402
 
 FIELDS = {"temperature": "temperature", "density": "density", "speed": None}
 
+def _save(fig, path, tight=True):
+    if tight:
+        fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 __all__ = ["plot_shapes", "plot_aspect_ratio", "plot_energy", "animate", "plot_all"]
 
 
@@ -56,9 +64,7 @@ def plot_shapes(run: RunFile, path, times=None, field="density"):
     for ax in axes.ravel()[n:]:
         ax.axis("off")
     fig.colorbar(sc, ax=axes.ravel().tolist(), shrink=0.8, label=field)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path, tight=False)
 
 
 def plot_aspect_ratio(run: RunFile, path):
@@ -76,10 +82,7 @@ def plot_aspect_ratio(run: RunFile, path):
     ax.set_xlabel("t (reduced units)")
     ax.set_ylabel("aspect ratio a/b")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_energy(run: RunFile, path):
@@ -93,10 +96,7 @@ def plot_energy(run: RunFile, path):
     drift = (ts["total_energy"][-1] - ts["total_energy"][0]) / abs(ts["total_energy"][0])
     ax.set_title(f"energy budget (relative total drift {drift:.2e})", fontsize=9)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def animate(run: RunFile, path=None, field="temperature", fps=12):
