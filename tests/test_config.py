@@ -62,3 +62,18 @@ def test_docs_config_md_is_generated_from_the_table():
     assert doc.read_text().strip() == config.config_markdown().strip(), "regenerate: vdwdrop config --markdown > docs/config.md"
     for o in config.OPTIONS:
         assert f"`{o.key}`" in doc.read_text()
+
+
+def test_equilibration_time_step_shares_the_equilibrium_drop():
+    # A time-step study (docs/validation.md) starts every run from one equilibrium drop: the cache
+    # key depends on the step the equilibration takes, not on model.dt alone.
+    from vdwdrop.experiment import equilibration_dt, equilibrium_key
+
+    base = config.load_config(None, [])
+    fine = config.load_config(None, ["model.dt=0.0025", "equilibrate.dt=0.005"])
+    fine_eq = config.load_config(None, ["model.dt=0.0025"])
+    assert equilibration_dt(fine) == 0.005 and equilibration_dt(fine_eq) == 0.0025
+    assert equilibrium_key(fine) == equilibrium_key(base)
+    assert equilibrium_key(fine_eq) != equilibrium_key(base)
+    with pytest.raises(config.ConfigError, match="equilibrate.dt"):
+        config.load_config(None, ["equilibrate.dt=0.1"])

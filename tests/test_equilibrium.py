@@ -54,3 +54,9 @@ def test_condensed_block_is_round_at_liquid_density():
     R = np.sqrt(len(d) / (np.pi * interior.mean()))
     assert R == pytest.approx(20.5, rel=0.01)
     assert np.sqrt(2 * np.mean(r**2)) == pytest.approx(R, rel=0.03)
+    # Laplace: the mechanical (virial) interior pressure is the jump sigma / R, with sigma near the
+    # fit over drop sizes in docs/validation.md (2.01 +- 0.14) and the 2.2 the small-amplitude
+    # period implies; the continuum mean-field value 3.9 is an upper estimate for the smoothed model.
+    inside = r < 0.5 * R
+    p_in = vdwdrop.analysis.virial_pressure(d.positions, d.velocities, d.mass, d.density, integ.pair_virial(), inside)
+    assert 1.5 < p_in * R < 2.6

@@ -167,3 +167,31 @@ def test_parameters_round_trip():
     integ = vdwdrop.Integrator(vdwdrop.Drop.lattice(3, 3), eta=0.1, thermostat=0.2)
     p = integ.parameters
     assert p["eta"] == 0.1 and p["thermostat"] == 0.2 and p["kernel"] == "hyperbolic" and p["kgc"] is True
+
+
+def test_method_of_planes_equals_virial_pressure_in_a_uniform_lattice():
+    # In a uniform lattice at rest every interior particle is force-free, so the force transmitted
+    # across any line equals the volume-averaged virial pressure; both differ from the EOS by the
+    # lattice sums (the reason the Laplace fit uses the virial, docs/validation.md).
+    d0 = 0.75
+    drop = vdwdrop.Drop.lattice(40, 40, spacing=d0, temperature=0.2)
+    rho = 1.0 / d0**2
+    drop.density[:] = rho
+    integ = vdwdrop.Integrator(drop, kgc=False)
+    x = drop.positions
+    c = x.mean(axis=0)
+    inner = np.abs(x - c).max(axis=1) < 4 * d0
+    p_vir = vdwdrop.analysis.virial_pressure(x, drop.velocities, drop.mass, drop.density, integ.pair_virial(), inner)
+    for offset in (0.0, 0.3 * d0, 0.5 * d0):
+        for normal in ([0.0, 1.0], [1.0, 0.0]):
+            n = np.array(normal)
+            # a segment of whole lattice periods whose ends meet no crossing point
+            t = integ.pressure_across(c + offset * n + 0.013 * n[::-1], n, 2 * d0)
+            assert n @ t == pytest.approx(p_vir, rel=1e-9)
+            assert abs(t @ n[::-1]) < 1e-12  # no shear traction
+    p_eos = integ.pressure()[0]
+    assert abs(p_vir - p_eos) > 1e-3 * abs(p_eos)
+    with pytest.raises(ValueError, match="normal"):
+        integ.pressure_across(c, [0.0, 0.0], 1.0)
+    with pytest.raises(ValueError, match="half_length"):
+        integ.pressure_across(c, [0.0, 1.0], -1.0)

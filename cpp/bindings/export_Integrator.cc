@@ -177,6 +177,21 @@ the step, the particle and the quantity; the drop is left at the last good step.
              "Corrected velocity gradients (∇u)_i[k, l] = ∂u_k/∂x_l, (N, 2, 2).")
         .def("correction_matrices", [](Integrator& i) { return matrices(i.correction_matrices()); },
              "Kernel gradient correction matrices L_i (identity where blended out), (N, 2, 2).")
+        .def("pair_virial", [](Integrator& i) { return matrices(i.pair_virial()); },
+             R"pbdoc(Pair virial W_i = ½ Σ_j x_ij ⊗ F_ij of each particle, (N, 2, 2).
+
+F_ij is the force on i from j (short-range stress plus cohesive term). Over a region of area A the
+pressure tensor is P = (Σ_i m_i u_i ⊗ u_i + W_i) / A; Σ_i W_i = Σ_i x_i ⊗ F_i.)pbdoc")
+        .def(
+            "pressure_across",
+            [](Integrator& i, const Vec2& point, const Vec2& normal, Real half_length) {
+                return Vec2(i.pressure_across(point, normal, half_length));
+            },
+            "point"_a, "normal"_a, "half_length"_a, R"pbdoc(Method of planes: P·n across a segment, shape (2,).
+
+The force per unit length that the particles on the −n side of the line through ``point`` (normal
+``normal``) exert on those on the +n side through the pairs crossing it within ``half_length`` of
+``point``. n·(P·n) is the normal pressure there (potential part; the kinetic flux vanishes at rest).)pbdoc")
         .def(
             "derivatives",
             [](Integrator& i) {

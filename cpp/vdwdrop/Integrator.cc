@@ -655,6 +655,90 @@ void Integrator::run(Index steps)
     m_d_hash = state_hash();
 }
 
+template <class F> void Integrator::for_each_pair_force(F&& f)
+{
+    derivatives(); // pair data, L_i and P_i of the current state
+    const RowMatrixX2& x = m_drop.positions();
+    const VectorX& m = m_drop.mass();
+    const Index n = m_drop.size();
+    const Real gl = 2 * m_p.alpha;
+    std::vector<Real> fx, fy;
+    std::vector<std::int32_t> js;
+    for (Index i = 0; i < n; ++i) {
+        const std::size_t is = static_cast<std::size_t>(i);
+        // Long list first (a superset of the short one, both sorted by j): cohesive part.
+        const Index lb = m_vl_start[is], le = m_vl_start[is + 1];
+        js.assign(m_vl_j.begin() + lb, m_vl_j.begin() + le);
+        fx.assign(js.size(), 0);
+        fy.assign(js.size(), 0);
+        for (std::size_t q = 0; q < js.size(); ++q) {
+            const Index j = js[q];
+            const Real dx = x(i, 0) - x(j, 0), dy = x(i, 1) - x(j, 1);
+            const Real r = std::sqrt(dx * dx + dy * dy);
+            if (r > 0) {
+                const Real c = gl * m[i] * m[j] * m_kernel_long.dwdr(r) / r;
+                fx[q] = c * dx;
+                fy[q] = c * dy;
+            }
+        }
+        // Short-range part, merged into the long list's slots by j.
+        std::size_t q = 0;
+        for (Index p = m_nb_start[is]; p < m_nb_start[is + 1]; ++p) {
+            const std::size_t ps = static_cast<std::size_t>(p);
+            const Index j = m_nb_j[ps];
+            while (js[q] != j) ++q;
+            Real Gx = m_nb_gx[ps], Gy = m_nb_gy[ps];
+            if (m_p.kgc) {
+                const Mat2 Lm = 0.5 * (m_L[is] + m_L[static_cast<std::size_t>(j)]);
+                const Real gx = Gx, gy = Gy;
+                Gx = Lm(0, 0) * gx + Lm(0, 1) * gy;
+                Gy = Lm(1, 0) * gx + Lm(1, 1) * gy;
+            }
+            const Mat2 Pij = m_P[is] + m_P[static_cast<std::size_t>(j)];
+            fx[q] += m[i] * m[j] * (Pij(0, 0) * Gx + Pij(0, 1) * Gy);
+            fy[q] += m[i] * m[j] * (Pij(1, 0) * Gx + Pij(1, 1) * Gy);
+        }
+        for (std::size_t k = 0; k < js.size(); ++k) {
+            if (fx[k] == 0 && fy[k] == 0) continue;
+            const Index j = js[k];
+            f(i, j, Vec2(x(i, 0) - x(j, 0), x(i, 1) - x(j, 1)), Vec2(fx[k], fy[k]));
+        }
+    }
+}
+
+std::vector<Mat2> Integrator::pair_virial()
+{
+    std::vector<Mat2> W(static_cast<std::size_t>(m_drop.size()), Mat2::Zero());
+    for_each_pair_force([&](Index i, Index, const Vec2& xij, const Vec2& F) {
+        W[static_cast<std::size_t>(i)] += 0.5 * xij * F.transpose();
+    });
+    return W;
+}
+
+Vec2 Integrator::pressure_across(const Vec2& point, const Vec2& normal, Real half_length)
+{
+    const Real len = normal.norm();
+    if (!(len > 0) || !std::isfinite(len)) throw std::invalid_argument("normal: must be a nonzero finite vector");
+    if (!(half_length > 0) || !std::isfinite(half_length))
+        throw std::invalid_argument("half_length: must be > 0 and finite");
+    if (!point.allFinite()) throw std::invalid_argument("point: must be finite");
+    const Vec2 nrm = normal / len;
+    const Vec2 tangent(-nrm.y(), nrm.x());
+    const RowMatrixX2& x = m_drop.positions();
+    Vec2 total = Vec2::Zero();
+    for_each_pair_force([&](Index i, Index j, const Vec2& xij, const Vec2& F) {
+        // i on the +n side, j on the -n side; the segment x_j -> x_i crosses the line at
+        // s = t . (x_j - point) + (t . x_ij) * a with a = -n.(x_j - point) / n.x_ij.
+        const Vec2 xi = x.row(i).transpose(), xj = x.row(j).transpose();
+        const Real si = nrm.dot(xi - point), sj = nrm.dot(xj - point);
+        if (!(si > 0 && sj <= 0)) return;
+        const Real a = -sj / (si - sj);
+        const Real s = tangent.dot(xj - point) + a * tangent.dot(xij);
+        if (std::abs(s) < half_length) total += F;
+    });
+    return total / (2 * half_length);
+}
+
 VectorX Integrator::cohesive_density() const
 {
     const Drop& d = m_drop;

@@ -92,6 +92,19 @@ public:
     //! Full vdW pressure p_i = rho k T / (1 - b rho) - a rho^2 with the evolved density.
     VectorX pressure() const;
 
+    //! Pair virial of each particle, W_i = 1/2 sum_j x_ij (x) F_ij, with F_ij the force on i from j
+    //! (short-range stress term m_i m_j (S_i/rho_i^2 + S_j/rho_j^2) G_ij plus cohesive term
+    //! 2 a m_i m_j grad_i W^H_ij). The potential part of the virial stress: for a region of area A,
+    //! P = (1/A) sum_i (m_i u_i (x) u_i + W_i); sum_i W_i = sum_i x_i (x) F_i. Evaluated at the
+    //! current state.
+    std::vector<Mat2> pair_virial();
+    //! Method of planes: the force per unit length that the particles on the -n side of the line
+    //! through `point` with unit normal `normal` exert on those on the +n side, through pairs whose
+    //! connecting segment crosses the line within `half_length` of `point`. Equals P n for the
+    //! potential part of the pressure tensor P (the kinetic flux, zero at rest, is not included);
+    //! n . (P n) is the normal pressure there. Evaluated at the current state.
+    Vec2 pressure_across(const Vec2& point, const Vec2& normal, Real half_length);
+
     //! Derivatives at the current state (evaluated on demand), the corrected velocity gradients
     //! and the correction matrices L_i of that evaluation. Diagnostic access for tests and analysis.
     const Derivatives& derivatives();
@@ -121,6 +134,9 @@ public:
 
 private:
     void evaluate(bool shepard);
+    //! Calls f(i, j, x_ij, F_ij) for every ordered pair of the current lists with a nonzero force
+    //! (F_ij: force on i from j, short-range and cohesive parts summed), serially.
+    template <class F> void for_each_pair_force(F&& f);
     void update_verlet_list();
     void build_verlet_lists(RowMatrixX2 reference);
     void pair_pass();

@@ -140,9 +140,24 @@ def fit_oscillation(t, aspect_ratio):
 
 
 def surface_tension_laplace(interior_pressure, radius, outside_pressure=0.0):
-    """Single-drop Laplace estimate sigma = (p_in - p_out) R in 2D. A poor estimate alone (p_in is a
-    small difference of large terms); a fit over drop sizes is better (physics.md section 7)."""
+    """Single-drop Laplace estimate sigma = (p_in - p_out) R in 2D, with p_in the mechanical (virial)
+    interior pressure; a fit over drop sizes (laplace_fit) also checks that p_out = 0."""
     return (interior_pressure - outside_pressure) * radius
+
+
+def virial_pressure(positions, velocities, mass, density, pair_virial, mask):
+    """Mechanical pressure of a region: p = tr P / 2 with the virial stress
+    P = sum_{i in region} (m_i u_i (x) u_i + W_i) / A, A = sum_{i in region} m_i / rho_i
+    (W_i = 1/2 sum_j x_ij (x) F_ij from Integrator.pair_virial). Unlike the EOS at the SPH density, it
+    includes the discrete sums the particles feel, so Laplace's law holds for it."""
+    mask = np.asarray(mask, dtype=bool)
+    if not mask.any():
+        raise ValueError("virial_pressure: the region holds no particle")
+    m, u = np.asarray(mass)[mask], np.asarray(velocities)[mask]
+    kinetic = float((m * (u * u).sum(axis=1)).sum())
+    potential = float(np.trace(np.asarray(pair_virial)[mask].sum(axis=0)))
+    area = float((m / np.asarray(density)[mask]).sum())
+    return 0.5 * (kinetic + potential) / area
 
 
 def reynolds_number(density, sigma, radius, eta):

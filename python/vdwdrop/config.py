@@ -86,6 +86,7 @@ OPTIONS: list[Option] = [
     Option("equilibrate.t_strong", float, 10.0, "time", "Duration of the strong damping.", ">= 0", _nonneg),
     Option("equilibrate.damping_weak", float, 0.1, "1/time", "Velocity damping rate afterwards.", ">= 0", _nonneg),
     Option("equilibrate.kgc", bool, False, "-", "KGC while equilibrating (off: with the thermostat on, KGC feeds a slow shape instability; docs/validation.md)."),
+    Option("equilibrate.dt", float, 0.0, "time", "Time step of the equilibration (0 = model.dt): a time-step study can start every run from one equilibrium drop.", ">= 0, below the stability limits", _nonneg),
     Option("equilibrate.t_min", float, 50.0, "time", "Earliest time the settled test may stop equilibration.", ">= 0", _nonneg),
     Option("equilibrate.t_max", float, 300.0, "time", "Equilibration stops here even if not settled (with a warning).", "> 0", _pos),
     Option("equilibrate.check_every", float, 10.0, "time", "Interval between settled tests.", "> 0", _pos),
@@ -191,11 +192,12 @@ def validate_config(cfg: dict) -> dict:
         except RuntimeError:
             rho_ref = 0.99 / m["beta"]
         lim = theory.stability_limits(rho_ref, T0, m["h"], m["alpha"], m["beta"], m["k"], m["xi"], m["kappa"], m["eta"])
-        if m["dt"] > lim["dt_max"]:
-            raise ConfigError(
-                f"'model.dt' = {m['dt']} is above the stability limit {lim['dt_max']:.4g} at the liquid density "
-                f"{rho_ref:.4g} and T = {T0} (acoustic {lim['acoustic']:.4g}, viscous {lim['viscous']:.4g}, "
-                f"conduction {lim['conduction']:.4g}); lower it or set model.force_dt = true")
+        for key, dt in (("model.dt", m["dt"]), ("equilibrate.dt", out["equilibrate"]["dt"])):
+            if dt > lim["dt_max"]:
+                raise ConfigError(
+                    f"'{key}' = {dt} is above the stability limit {lim['dt_max']:.4g} at the liquid density "
+                    f"{rho_ref:.4g} and T = {T0} (acoustic {lim['acoustic']:.4g}, viscous {lim['viscous']:.4g}, "
+                    f"conduction {lim['conduction']:.4g}); lower it or set model.force_dt = true")
     for t in out["experiment"]["shape_times"]:
         if t < 0:
             raise ConfigError(f"'experiment.shape_times' must hold times >= 0, got {t}")

@@ -29,7 +29,7 @@ from ._core import Drop, Integrator, __version__
 from .config import default_config, integrator_kwargs, validate_config
 from .io import TIMESERIES
 
-__all__ = ["Interrupted", "equilibrate", "oscillate", "OscillationResult", "cache_directory", "equilibrium_key", "sample"]
+__all__ = ["Interrupted", "equilibrate", "equilibration_dt", "interior_pressures", "oscillate", "OscillationResult", "cache_directory", "equilibrium_key", "sample"]
 
 
 def _progress(total, desc, enabled):
@@ -52,10 +52,16 @@ def cache_directory(cfg) -> str:
     return d
 
 
+def equilibration_dt(cfg) -> float:
+    """The equilibration time step: equilibrate.dt, or model.dt where that is 0."""
+    return cfg["equilibrate"]["dt"] or cfg["model"]["dt"]
+
+
 def equilibrium_key(cfg) -> str:
     """Hash of every parameter that shapes the equilibrium drop (and the vdwdrop version)."""
-    eq = {k: v for k, v in cfg["equilibrate"].items() if k not in ("cache", "cache_dir")}
-    blob = json.dumps({"model": cfg["model"], "drop": cfg["drop"], "equilibrate": eq, "version": __version__},
+    eq = {k: v for k, v in cfg["equilibrate"].items() if k not in ("cache", "cache_dir", "dt")}
+    model = dict(cfg["model"], dt=equilibration_dt(cfg))
+    blob = json.dumps({"model": model, "drop": cfg["drop"], "equilibrate": eq, "version": __version__},
                       sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()[:20]
 
@@ -108,12 +114,15 @@ def equilibrate(cfg=None, *, progress=False, use_cache=None, stop=None):
         try:
             drop, info = _load_drop(path)
             info["cached"] = True
+            if "interior_pressure_eos" not in info:  # cached before the virial pressure existed
+                info.update(interior_pressures(drop, cfg, info["radius"]))
             return drop, info
         except (OSError, ValueError, KeyError):
             warnings.warn(f"ignoring unreadable equilibrium cache {path}")
 
     drop = Drop.lattice(dr["nx"], dr["ny"], spacing=dr["spacing"], temperature=dr["temperature"], mass=dr["mass"])
-    kw = dict(integrator_kwargs(cfg), kgc=eq["kgc"], thermostat=dr["temperature"], damping=eq["damping_strong"])
+    kw = dict(integrator_kwargs(cfg), kgc=eq["kgc"], thermostat=dr["temperature"], damping=eq["damping_strong"],
+              dt=equilibration_dt(cfg))
     integ = Integrator(drop, **kw)
     dt = integ.dt
     bar = _progress(eq["t_max"], "equilibrate", progress)
@@ -154,7 +163,7 @@ def equilibrate(cfg=None, *, progress=False, use_cache=None, stop=None):
     rho_in, R = interior_density_and_radius(drop, cfg["experiment"]["interior_radius"])
     info = dict(time=integ.time, steps=integ.step_count, settled=settled, kinetic=integ.energy()["kinetic"],
                 roundness=analysis.roundness(drop.positions), interior_density=rho_in, radius=R,
-                interior_pressure=float(np.mean(integ.pressure()[analysis.interior_mask(drop.positions, 0.5 * R)])),
+                **interior_pressures(drop, cfg, R),
                 wall_seconds=_time.perf_counter() - wall0, cached=False)
     if use_cache:
         os.makedirs(os.path.dirname(path), exist_ok=True)
@@ -173,6 +182,23 @@ def interior_density_and_radius(drop, fraction=0.5, iterations=3):
             break
         rho = float(drop.density[mask].mean())
     return rho, analysis.equivalent_radius(M, rho)
+
+
+def interior_pressures(drop, cfg, radius) -> dict:
+    """Pressures of an equilibrium drop at rest, within experiment.interior_radius * radius of its centre:
+
+    - interior_pressure: the mechanical (virial) pressure, analysis.virial_pressure, with the force
+      law that equilibrated the drop (equilibrate.kgc);
+    - interior_pressure_eos: the full vdW EOS p = rho k T / (1 - b rho) - a rho^2 at the SPH density,
+      for comparison: it misses the discrete sums the particles feel, and its error is as large as
+      the Laplace jump sigma / R.
+    """
+    cfg = validate_config(cfg)
+    drop = drop.copy()
+    integ = Integrator(drop, **dict(integrator_kwargs(cfg), kgc=cfg["equilibrate"]["kgc"]))
+    inside = analysis.interior_mask(drop.positions, cfg["experiment"]["interior_radius"] * radius)
+    p_vir = analysis.virial_pressure(drop.positions, drop.velocities, drop.mass, drop.density, integ.pair_virial(), inside)
+    return {"interior_pressure": p_vir, "interior_pressure_eos": float(np.mean(integ.pressure()[inside]))}
 
 
 def sample(integ, drop, interior_radius) -> dict:

@@ -54,7 +54,8 @@ def _laplace(sizes, overrides, cache, log):
         cfg = load_config(None, overrides + [f"drop.nx={n}", f"drop.ny={n}", f"equilibrate.cache_dir='{cache}'"])
         drop, info = equilibrate(cfg)
         rows.append({"N": n * n, "radius": info["radius"], "interior_density": info["interior_density"],
-                     "interior_pressure": info["interior_pressure"], "settled": info["settled"]})
+                     "interior_pressure": info["interior_pressure"], "interior_pressure_eos": info["interior_pressure_eos"],
+                     "settled": info["settled"]})
         log(f"laplace: N = {n * n}, R = {info['radius']:.3f}, p_in = {info['interior_pressure']:.5f}")
     R = np.array([r["radius"] for r in rows])
     dp = np.array([r["interior_pressure"] for r in rows])
@@ -168,7 +169,7 @@ def reproduce(outdir, quick=False, workers=None, log=print) -> str:
     # Laplace
     f, ax = plt.subplots(figsize=(5, 4))
     Rl = np.array([r["radius"] for r in lap_rows])
-    ax.plot(1 / Rl, [r["interior_pressure"] for r in lap_rows], "o")
+    ax.plot(1 / Rl, [r["interior_pressure"] for r in lap_rows], "o", label="p_in (virial, r < R/2)")
     xx = np.linspace(0, 1.1 / Rl.min(), 50)
     ax.plot(xx, lap["sigma"] * xx + lap["offset"], "k--", label=f"σ = {lap['sigma']:.3g} ± {lap['sigma_err']:.2g}")
     ax.set_xlabel("1/R")
@@ -185,7 +186,8 @@ def reproduce(outdir, quick=False, workers=None, log=print) -> str:
         lt = analysis.linear_theory(sigma, a["interior_density"], a["radius"], 1.0)
         lin_line = (f"measured period {_fmt(a.get('period'))} ± {_fmt(a.get('period_err'))}, damping "
                     f"{_fmt(a.get('damping'))} ± {_fmt(a.get('damping_err'))}; linear theory with the Laplace σ: "
-                    f"period {_fmt(lt['period'])}, damping γ₂ = {_fmt(lt['gamma2'])}")
+                    f"period {_fmt(lt['period'])}, damping γ₂ = {_fmt(lt['gamma2'])}; the measured frequency "
+                    f"implies σ = (ω² + γ²)ρR³/6 = {_fmt((a['omega'] ** 2 + a['damping'] ** 2) * a['interior_density'] * a['radius'] ** 3 / 6)}")
 
     lines = ["# Reproduction of Ma, Su, Liu & Meng (2015)", "",
              f"Made by `vdwdrop paper{' --quick' if quick else ''}` in {time.perf_counter() - t0:.0f} s "
@@ -193,11 +195,17 @@ def reproduce(outdir, quick=False, workers=None, log=print) -> str:
              f"{'Reduced version: 400 particles, t = 150.' if quick else '2500 particles, t = 400.'}",
              "Kernel gradient correction as configured by default (`model.kgc`; see docs/validation.md).", "",
              "## Surface tension (Laplace fit over drop sizes)", "",
-             "| N | R | interior density | p_in | settled |", "|---|---|---|---|---|"]
-    lines += [f"| {r['N']} | {r['radius']:.3f} | {r['interior_density']:.5f} | {r['interior_pressure']:.5f} | {r['settled']} |"
+             "p_in is the mechanical (pair-virial) pressure of the interior (r < R/2), "
+             "P = Σ(m u⊗u + ½Σ_j x_ij⊗F_ij)/A; the vdW EOS at the SPH density is shown for comparison (it misses "
+             "the discrete sums the particles feel, and its error is as large as σ/R). Fit: p_in = σ/R + offset.", "",
+             "| N | R | interior density | p_in (virial) | p (EOS) | σ = p_in R | settled |",
+             "|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['N']} | {r['radius']:.3f} | {r['interior_density']:.5f} | {r['interior_pressure']:.5f} | "
+              f"{r['interior_pressure_eos']:.4f} | {r['interior_pressure'] * r['radius']:.3f} | {r['settled']} |"
               for r in lap_rows]
-    lines += ["", f"σ = {lap['sigma']:.4g} ± {lap['sigma_err']:.2g} (offset {lap['offset']:.4g} ± {lap['offset_err']:.2g}); "
-              "the continuum estimate of physics.md is 3.9.", "", "![Laplace](laplace.png)", "",
+    lines += ["", f"σ = {lap['sigma']:.4g} ± {lap['sigma_err']:.2g} (offset {lap['offset']:.4g} ± {lap['offset_err']:.2g}, "
+              "0 for a drop in vacuum); the continuum mean-field estimate of physics.md is 3.9.", "",
+              "![Laplace](laplace.png)", "",
               "## λ0 × Re grid (paper Fig. 4 and 5)", "",
               "| λ0 | η | period | damping | amplitude (ln λ) | Re (Laplace σ) | Re (σ from frequency) |", "|---|---|---|---|---|---|---|"]
     for lam in GRID_LAMBDA:

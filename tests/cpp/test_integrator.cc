@@ -52,4 +52,29 @@ TEST_CASE(momentum_conserved_and_thread_count_invariant)
     CHECK_CLOSE(one.second.norm(), 0.0, 1e-11);
 }
 
+TEST_CASE(pair_virial_sums_to_position_times_force)
+{
+    // For pair forces F_ij = -F_ji, sum_i 1/2 sum_j x_ij (x) F_ij = sum_i x_i (x) F_i exactly; with KGC
+    // on and a velocity field every term (pressure, viscous stress, cohesion) is in F.
+    Drop d = Drop::lattice(14, 14, 0.75, 0.2, 1.0);
+    for (Index i = 0; i < d.size(); ++i) {
+        d.positions()(i, 0) += 0.05 * std::sin(3.0 * double(i));
+        d.positions()(i, 1) += 0.05 * std::cos(5.0 * double(i));
+        d.velocities()(i, 0) = 0.02 * std::sin(double(i));
+        d.velocities()(i, 1) = 0.01 * std::cos(2.0 * double(i));
+    }
+    Integrator integ(d, Parameters());
+    const std::vector<Mat2> W = integ.pair_virial();
+    Mat2 sum = Mat2::Zero(), ref = Mat2::Zero();
+    const auto& a = integ.derivatives().acceleration;
+    for (Index i = 0; i < d.size(); ++i) {
+        sum += W[static_cast<std::size_t>(i)];
+        ref += d.mass()[i] * d.positions().row(i).transpose() * a.row(i);
+    }
+    CHECK(ref.norm() > 1.0);
+    CHECK_CLOSE((sum - ref).norm(), 0.0, 1e-10 * ref.norm());
+    CHECK_THROWS(integ.pressure_across(Vec2(0, 0), Vec2(0, 0), 1.0), std::invalid_argument);
+    CHECK_THROWS(integ.pressure_across(Vec2(0, 0), Vec2(0, 1), 0.0), std::invalid_argument);
+}
+
 TEST_MAIN()
