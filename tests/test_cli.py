@@ -66,6 +66,26 @@ def test_analyze_plot_info_on_the_run(run_dir, capsys, tmp_path):
     assert "run_shapes.png" in made and any(m in made for m in ("run.mp4", "run.gif"))
 
 
+def test_analyze_recomputes_the_virial_pressure_of_older_files(run_dir, tmp_path):
+    # Files from before the virial estimator hold the EOS pressure as interior_pressure and no
+    # interior_pressure_eos; analyze recomputes the mechanical pressure from the stored drop.
+    import shutil
+
+    from vdwdrop.runner import analyze_run
+
+    fresh = analyze_run(str(run_dir / "run.h5"), write=False)
+    old = tmp_path / "old.h5"
+    shutil.copy(run_dir / "run.h5", old)
+    with h5py.File(old, "a") as f:
+        eos = f["equilibrium"].attrs["interior_pressure_eos"]
+        del f["equilibrium"].attrs["interior_pressure_eos"]
+        f["equilibrium"].attrs["interior_pressure"] = eos
+    redone = analyze_run(str(old), write=False)
+    assert fresh["interior_pressure"] != pytest.approx(eos)
+    assert redone["interior_pressure"] == pytest.approx(fresh["interior_pressure"], rel=1e-12)
+    assert redone["sigma_laplace"] == pytest.approx(fresh["sigma_laplace"], rel=1e-12)
+
+
 def test_equilibrium_is_cached(tmp_path):
     cfg = vdwdrop.config.load_config(None, SMALL + [f"equilibrate.cache_dir='{tmp_path}'"])
     a, info_a = vdwdrop.equilibrate(cfg)

@@ -87,6 +87,15 @@ def _claims(table):
     return out
 
 
+def _reuse_note(rows):
+    reused = [r for r in rows if r["status"] == "done (skipped)"]
+    if not reused:
+        return ""
+    walls = [r["wall_seconds"] for r in reused if np.isfinite(r["wall_seconds"])]
+    return (f"; {len(reused)} of {len(rows)} runs were already done and reused (their files record "
+            f"{sum(walls):.0f} s of run time, without equilibration)")
+
+
 def _fmt(v, f="{:.4g}"):
     return f.format(v) if isinstance(v, (int, float)) and np.isfinite(v) else "n/a"
 
@@ -191,7 +200,7 @@ def reproduce(outdir, quick=False, workers=None, log=print) -> str:
 
     lines = ["# Reproduction of Ma, Su, Liu & Meng (2015)", "",
              f"Made by `vdwdrop paper{' --quick' if quick else ''}` in {time.perf_counter() - t0:.0f} s "
-             f"(wall; runs skipped as already done are not timed again). "
+             f"(wall){_reuse_note(res['rows'])}. "
              f"{'Reduced version: 400 particles, t = 150.' if quick else '2500 particles, t = 400.'}",
              "Kernel gradient correction as configured by default (`model.kgc`; see docs/validation.md).", "",
              "## Surface tension (Laplace fit over drop sizes)", "",

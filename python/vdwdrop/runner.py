@@ -39,7 +39,19 @@ def analyze_run(h5_path, write=True) -> dict:
                                           "offset", "offset_err", "rms_residual")})
         res["fit_ok"] = False
         res["fit_error"] = str(err)
-    p_in = float(info.get("interior_pressure", math.nan))
+    if "interior_pressure_eos" not in info and run.equilibrium and np.isfinite(R):
+        # written before the mechanical (virial) pressure existed: its interior_pressure is the EOS one
+        from ._core import Drop
+        from .experiment import interior_pressures
+
+        eq = run.equilibrium
+        try:
+            drop = Drop(eq["positions"], velocities=eq["velocities"], temperature=eq["temperature"], mass=eq["mass"],
+                        density=eq["density"])
+            info = dict(info, **interior_pressures(drop, cfg, R))
+        except (KeyError, ValueError):
+            info = {k: v for k, v in info.items() if k != "interior_pressure"}
+    res["interior_pressure"] = p_in = float(info.get("interior_pressure", math.nan))
     sigma_laplace = analysis.surface_tension_laplace(p_in, R) if np.isfinite(p_in) else math.nan
     res["sigma_laplace"] = sigma_laplace
     # Cross-check: the surface tension the measured frequency implies, sigma = omega^2 rho R^3 / 6.

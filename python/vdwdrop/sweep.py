@@ -23,6 +23,7 @@ not run again.
 from __future__ import annotations
 
 import csv
+import datetime
 import itertools
 import math
 import os
@@ -121,7 +122,9 @@ def run_one(base: dict, overrides: dict, outdir: str, threads: int = 1) -> dict:
     try:
         if _completed(h5):
             row["status"] = "done (skipped)"
-            analysis = RunFile(h5).analysis
+            run = RunFile(h5)
+            analysis = run.analysis
+            row["wall_seconds"] = _recorded_wall(run)
         else:
             if threads > 0:
                 cfg["output"]["threads"] = threads
@@ -141,6 +144,15 @@ def run_one(base: dict, overrides: dict, outdir: str, threads: int = 1) -> dict:
     for k in RESULT_KEYS:
         row.setdefault(k, math.nan)
     return row
+
+
+def _recorded_wall(run) -> float:
+    """Wall seconds of a finished run from its started/finished attributes (NaN if absent)."""
+    try:
+        t0, t1 = (datetime.datetime.fromisoformat(run.attrs[k]) for k in ("started", "finished"))
+        return (t1 - t0).total_seconds()
+    except (KeyError, ValueError, TypeError):
+        return math.nan
 
 
 def _write_table(rows, keys, outdir, name):
