@@ -195,3 +195,17 @@ def test_method_of_planes_equals_virial_pressure_in_a_uniform_lattice():
         integ.pressure_across(c, [0.0, 0.0], 1.0)
     with pytest.raises(ValueError, match="half_length"):
         integ.pressure_across(c, [0.0, 1.0], -1.0)
+
+
+def test_cohesive_density_from_the_verlet_list_equals_the_cell_list_sum(drop_factory):
+    # After steps the long Verlet list covers every pair within 2H and energy() sums over it; a
+    # fresh integrator (no lists yet) sums over a cell list: the same rho^H to round-off.
+    d = drop_factory(16, jitter=0.05)
+    integ = vdwdrop.Integrator(d)
+    integ.run(30)
+    fresh = vdwdrop.Integrator(d.copy())
+    a, b = integ.cohesive_density(), fresh.cohesive_density()
+    assert np.allclose(a, b, rtol=1e-13, atol=0)
+    assert integ.energy()["cohesive"] == pytest.approx(fresh.energy()["cohesive"], rel=1e-13)
+    d.positions[:] += 10.0  # a rigid shift moves every particle past skin/2: the cell-list path again
+    assert np.allclose(integ.cohesive_density(), b, rtol=1e-12, atol=0)

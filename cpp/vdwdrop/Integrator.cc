@@ -279,6 +279,8 @@ template <KernelType K> void Integrator::pair_pass_impl()
     const std::int32_t* nb_j = m_nb_j.data();
     Real *nb_dx = m_nb_dx.data(), *nb_dy = m_nb_dy.data(), *nb_w = m_nb_w.data();
     Real *nb_gx = m_nb_gx.data(), *nb_gy = m_nb_gy.data();
+    const Real m0 = m[0];
+    const bool uniform_mass = std::all_of(m, m + n, [m0](Real v) { return v == m0; });
     Index short_pairs = 0, long_pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : short_pairs, long_pairs)
     for (Index i = 0; i < n; ++i) {
@@ -305,17 +307,33 @@ template <KernelType K> void Integrator::pair_pass_impl()
         const Index lb = m_vl_start[static_cast<std::size_t>(i)], le = m_vl_start[static_cast<std::size_t>(i) + 1];
         Real ax = 0, ay = 0;
         Index nl = 0;
+        if (uniform_mass) {
+            // The same sums with m_j = m_0 out of the gather (bitwise equal, as m_j == m_0).
 #pragma omp simd reduction(+ : ax, ay, nl)
-        for (Index p = lb; p < le; ++p) {
-            const std::int32_t j = vl_j[p];
-            const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
-            const Real r2 = dx * dx + dy * dy;
-            const Real r = std::sqrt(r2);
-            const Real inv_r = r > 0 ? 1 / r : Real(0);
-            const Real fl = m[j] * Shape::df(r * ihl) * inv_r;
-            ax += fl * dx;
-            ay += fl * dy;
-            nl += r2 < rl2;
+            for (Index p = lb; p < le; ++p) {
+                const std::int32_t j = vl_j[p];
+                const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
+                const Real r2 = dx * dx + dy * dy;
+                const Real r = std::sqrt(r2);
+                const Real inv_r = r > 0 ? 1 / r : Real(0);
+                const Real fl = m0 * Shape::df(r * ihl) * inv_r;
+                ax += fl * dx;
+                ay += fl * dy;
+                nl += r2 < rl2;
+            }
+        } else {
+#pragma omp simd reduction(+ : ax, ay, nl)
+            for (Index p = lb; p < le; ++p) {
+                const std::int32_t j = vl_j[p];
+                const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
+                const Real r2 = dx * dx + dy * dy;
+                const Real r = std::sqrt(r2);
+                const Real inv_r = r > 0 ? 1 / r : Real(0);
+                const Real fl = m[j] * Shape::df(r * ihl) * inv_r;
+                ax += fl * dx;
+                ay += fl * dy;
+                nl += r2 < rl2;
+            }
         }
         m_acoh(i, 0) = gl * ax;
         m_acoh(i, 1) = gl * ay;
@@ -743,10 +761,31 @@ VectorX Integrator::cohesive_density() const
 {
     const Drop& d = m_drop;
     const Index n = d.size();
+    const Real w0 = m_kernel_long.w(0);
+    bool lists_cover = m_vl_valid && m_vl_x.rows() == n;
+    const Real limit = 0.25 * m_p.skin * m_p.skin;
+    for (Index i = 0; i < n && lists_cover; ++i) lists_cover = (d.positions().row(i) - m_vl_x.row(i)).squaredNorm() <= limit;
+    if (lists_cover) {
+        // The long Verlet list still holds every pair closer than 2H (no particle has moved more
+        // than skin/2 since it was built): no cell list needed.
+        VectorX rhoH(n);
+        const Real* x = d.positions().data();
+        const Real* m = d.mass().data();
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            Real s = m[i] * w0;
+            for (Index p = m_vl_start[static_cast<std::size_t>(i)]; p < m_vl_start[static_cast<std::size_t>(i) + 1]; ++p) {
+                const Index j = m_vl_j[static_cast<std::size_t>(p)];
+                const Real dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
+                s += m[j] * m_kernel_long.w(std::sqrt(dx * dx + dy * dy));
+            }
+            rhoH[i] = s;
+        }
+        return rhoH;
+    }
     CellList cells(m_kernel_long.support(), m_kernel_long.support());
     cells.build(d.positions());
     VectorX rhoH(n);
-    const Real w0 = m_kernel_long.w(0);
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         Real s = d.mass()[i] * w0;
