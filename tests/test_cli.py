@@ -86,6 +86,23 @@ def test_analyze_recomputes_the_virial_pressure_of_older_files(run_dir, tmp_path
     assert redone["sigma_laplace"] == pytest.approx(fresh["sigma_laplace"], rel=1e-12)
 
 
+def test_run_from_the_equilibrium_drop_of_another_run(run_dir, tmp_path, capsys):
+    # --initial starts from the stored equilibrium drop (a time-step or viscosity study on one drop)
+    out = tmp_path / "again"
+    args = ["run", "-q", "-o", str(out), "--initial", str(run_dir / "run.h5")]
+    for s in SMALL + ["experiment.t_end=5", "model.eta=0.5", f"equilibrate.cache_dir='{tmp_path / 'empty'}'"]:
+        args += ["--set", s]
+    assert cli.main(args) == 0
+    assert not (tmp_path / "empty").exists()  # nothing was equilibrated
+    with h5py.File(run_dir / "run.h5") as a, h5py.File(out / "run.h5") as b:
+        assert np.array_equal(a["equilibrium/positions"][()], b["equilibrium/positions"][()])
+        assert b["equilibrium"].attrs["initial_from"] == str((run_dir / "run.h5").resolve())
+    capsys.readouterr()
+    bad = ["run", "-q", "-o", str(tmp_path / "bad"), "--initial", str(run_dir / "run.h5"), "--set", "drop.nx=10"]
+    assert cli.main(bad) == 2
+    assert "initial" in capsys.readouterr().err
+
+
 def test_equilibrium_is_cached(tmp_path):
     cfg = vdwdrop.config.load_config(None, SMALL + [f"equilibrate.cache_dir='{tmp_path}'"])
     a, info_a = vdwdrop.equilibrate(cfg)

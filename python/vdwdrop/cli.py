@@ -17,8 +17,8 @@ def _cmd_run(args):
     from .runner import run_experiment
 
     if args.resume:
-        if args.config or args.set:
-            raise ConfigError("--resume continues a run with its stored configuration; give no CONFIG or --set")
+        if args.config or args.set or args.initial:
+            raise ConfigError("--resume continues a run with its stored configuration; give no CONFIG, --set or --initial")
         cfg = default_config()
         outdir = args.resume
     else:
@@ -34,7 +34,7 @@ def _cmd_run(args):
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         out = run_experiment(cfg, outdir, progress=not args.quiet, log=(lambda *a: None) if args.quiet else print,
-                             stop=lambda: bool(received), resume=bool(args.resume))
+                             stop=lambda: bool(received), resume=bool(args.resume), initial=args.initial)
     finally:
         for s, h in previous.items():
             signal.signal(s, h)
@@ -129,6 +129,9 @@ def build_parser():
     r.add_argument("--threads", type=int, help="OpenMP threads")
     r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     r.add_argument("--resume", metavar="OUTDIR", help="continue the run in OUTDIR from its last checkpoint")
+    r.add_argument("--initial", metavar="RUN.h5",
+                   help="start from the equilibrium drop stored in this run file instead of equilibrating "
+                        "(same drop, other model or experiment settings: a time-step study, another eta)")
     r.set_defaults(func=_cmd_run)
 
     a = sub.add_parser("analyze", help="fit lambda(t) of a run file and print the summary")

@@ -106,12 +106,29 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
     return "\n".join(lines)
 
 
-def run_experiment(cfg, outdir, *, progress=True, log=print, stop=None, resume=False) -> dict:
+def load_initial_drop(path):
+    """The equilibrium drop of a run file (its /equilibrium group) and its info, for ``initial=``."""
+    from ._core import Drop
+
+    run = RunFile(path)
+    eq = run.equilibrium
+    missing = [k for k in ("positions", "velocities", "density", "temperature", "mass") if k not in eq]
+    if missing:
+        raise ValueError(f"initial: {path} holds no equilibrium drop (missing /equilibrium/{', '.join(missing)})")
+    drop = Drop(eq["positions"], velocities=eq["velocities"], temperature=eq["temperature"], mass=eq["mass"],
+                density=eq["density"])
+    info = dict(run.equilibrium_info)
+    info.update(cached=False, initial_from=os.path.abspath(path))
+    return drop, info
+
+
+def run_experiment(cfg, outdir, *, progress=True, log=print, stop=None, resume=False, initial=None) -> dict:
     """Run the experiment of ``cfg`` into ``outdir``: <name>.h5, .xdmf, PNG plots and summary.txt.
 
     A checkpoint ``outdir/checkpoint.h5`` is kept while the free run is under way (removed when it
     completes). ``resume=True`` continues from it, with the configuration stored there (``cfg`` may
-    then only change output.threads). ``stop`` is polled between chunks: when it returns True the run
+    then only change output.threads). ``initial`` (a run file) starts from the equilibrium drop
+    stored there instead of equilibrating; its particle count must be drop.nx * drop.ny. ``stop`` is polled between chunks: when it returns True the run
     checkpoints, closes its file as 'interrupted' and returns.
     """
     from .checkpoint import load_checkpoint
@@ -131,9 +148,20 @@ def run_experiment(cfg, outdir, *, progress=True, log=print, stop=None, resume=F
     os.makedirs(outdir, exist_ok=True)
     name = cfg["output"]["name"]
     h5 = os.path.join(outdir, f"{name}.h5")
-    if ck is None:
+    if ck is None and initial is not None:
+        drop, info = load_initial_drop(initial)
+        n = cfg["drop"]["nx"] * cfg["drop"]["ny"]
+        if len(drop) != n:
+            raise ValueError(f"initial: {initial} holds {len(drop)} particles, the configuration drop.nx * drop.ny = {n}")
+        if "interior_pressure_eos" not in info:
+            from .experiment import interior_pressures
+
+            info.update(interior_pressures(drop, cfg, info["radius"]))
+    elif ck is None:
         drop, info = equilibrate(cfg, progress=progress, stop=stop)
-        log(f"equilibrium drop: t = {info['time']:.0f}{' (cached)' if info['cached'] else ''}, interior density "
+    if ck is None:
+        log(f"equilibrium drop{' from ' + str(initial) if initial else ''}: t = {info['time']:.0f}"
+            f"{' (cached)' if info.get('cached') else ''}, interior density "
             f"{info['interior_density']:.5f}, radius {info['radius']:.3f}, settled = {info['settled']}")
         writer = RunWriter(h5, to_toml(cfg), cfg, len(drop))
     else:
