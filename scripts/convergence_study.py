@@ -1,7 +1,8 @@
 """Convergence of the lambda0 = 4, eta = 1 case (docs/validation.md, "Convergence"): period and damping
-at dt = 0.005 (the reference), at dt = 0.0025 from the same equilibrium drop, and at N = 10000 with the
-same physics (h, H, a, b, k, T0 and drop area; d0 0.75 -> 0.375, particle mass 1 -> 0.25, the
-settled threshold on kinetic energy per particle scaled with the mass).
+at dt = 0.005 (the reference); at dt = 0.0025 from the same equilibrium drop (`--initial`), with the
+Shepard filter every 20 steps (so twice as often in time) and every 40 steps (the same interval in
+time); and at N = 10000 with the same physics (h, H, a, b, k, T0 and drop area; d0 0.75 -> 0.375,
+particle mass 1 -> 0.25, the settled threshold on kinetic energy per particle scaled with the mass).
 
     .venv/bin/python scripts/convergence_study.py OUTDIR [--threads N] [--reference RUN.h5]
 
@@ -15,15 +16,16 @@ import os
 import subprocess
 import sys
 
+from vdwdrop import analysis
 from vdwdrop.io import RunFile
-from vdwdrop.runner import analyze_run
 from vdwdrop.sweep import _recorded_wall
 
-CASES = {
-    "reference": [],
-    "dt0.0025": ["model.dt=0.0025", "equilibrate.dt=0.005", "experiment.sample_every=40"],
-    "n10000": ["drop.nx=100", "drop.ny=100", "drop.spacing=0.375", "drop.mass=0.25",
-               "equilibrate.kinetic_per_particle=5e-6"],
+CASES = {  # name: (overrides, start from the reference's equilibrium drop)
+    "reference": ([], False),
+    "dt0.0025": (["model.dt=0.0025", "experiment.sample_every=40"], True),
+    "dt0.0025_shepard40": (["model.dt=0.0025", "model.shepard_every=40", "experiment.sample_every=40"], True),
+    "n10000": ( ["drop.nx=100", "drop.ny=100", "drop.spacing=0.375", "drop.mass=0.25",
+               "equilibrate.kinetic_per_particle=5e-6"], False),
 }
 COMMON = ["experiment.frame_every=5", "output.plots=false"]
 
@@ -40,34 +42,50 @@ def main():
     ap.add_argument("outdir")
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--reference", help="a finished dt = 0.005, N = 2500 run file to reuse")
+    ap.add_argument("--t-fit", type=float, help="fit every case over 0 <= t <= T (default: the shortest run)")
+    ap.add_argument("--no-run", action="store_true", help="only compare the runs in OUTDIR, finished or not")
     args = ap.parse_args()
     files = {}
-    for name, sets in CASES.items():
+    for name, (sets, same_drop) in CASES.items():
         if name == "reference" and args.reference:
             files[name] = args.reference
             continue
         out = os.path.join(args.outdir, name)
         h5 = os.path.join(out, "run.h5")
         files[name] = h5
-        if completed(h5):
+        if completed(h5) or args.no_run:
             continue
         cmd = [sys.executable, "-m", "vdwdrop", "run", "-q", "-o", out, "--threads", str(args.threads)]
+        if same_drop:
+            cmd += ["--initial", files["reference"]]
         for s in COMMON + sets + [f"equilibrate.cache_dir='{os.path.join(args.outdir, 'cache')}'"]:
             cmd += ["--set", s]
         print(" ".join(cmd), flush=True)
         subprocess.run(cmd, check=True)
-    rows = {name: analyze_run(h5, write=False) for name, h5 in files.items()}
+    runs = {name: RunFile(h5) for name, h5 in files.items() if os.path.exists(h5)}
+    t_fit = args.t_fit or min(float(r.timeseries["time"][-1]) for r in runs.values())
+    print(f"fits of ln lambda over 0 <= t <= {t_fit:g}")
+    rows = {}
+    for name, run in list(runs.items()):
+        ts = run.timeseries
+        if ts["time"][-1] < t_fit - 1e-9:
+            print(f"{name}: at t = {ts['time'][-1]:.1f}, not yet at t = {t_fit:g}; left out")
+            del runs[name]
+            continue
+        keep = ts["time"] <= t_fit + 1e-9
+        rows[name] = analysis.fit_oscillation(ts["time"][keep], ts["aspect_ratio_fixed"][keep])
     ref = rows["reference"]
-    print("| case | N | dt | period | damping | Δperiod | Δdamping | wall (s) |\n|---|---|---|---|---|---|---|---|")
+    print("| case | N | dt | Shepard every | period | damping | Δperiod | Δdamping | run wall (s) | status |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for name, a in rows.items():
-        run = RunFile(files[name])
-        cfg = run.config
-        n = cfg["drop"]["nx"] * cfg["drop"]["ny"]
-
+        run = runs[name]
+        m = run.config["model"]
+        n = run.config["drop"]["nx"] * run.config["drop"]["ny"]
         dp = (a["period"] - ref["period"]) / ref["period"]
         dg = (a["damping"] - ref["damping"]) / ref["damping"]
-        print(f"| {name} | {n} | {cfg['model']['dt']} | {a['period']:.2f} ± {a['period_err']:.2f} | "
-              f"{a['damping']:.5f} ± {a['damping_err']:.1g} | {dp:+.2%} | {dg:+.2%} | {_recorded_wall(run):.0f} |")
+        print(f"| {name} | {n} | {m['dt']} | {m['shepard_every']} steps | {a['period']:.2f} ± {a['period_err']:.2f} | "
+              f"{a['damping']:.5f} ± {a['damping_err']:.1g} | {dp:+.2%} | {dg:+.2%} | {_recorded_wall(run):.0f} | "
+              f"{run.attrs.get('status', '?')} |")
 
 
 if __name__ == "__main__":
