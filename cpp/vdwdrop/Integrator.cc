@@ -308,7 +308,8 @@ template <KernelType K> void Integrator::pair_pass_impl()
         Real ax = 0, ay = 0;
         Index nl = 0;
         if (uniform_mass) {
-            // The same sums with m_j = m_0 out of the gather (bitwise equal, as m_j == m_0).
+            // The same sums with m_j = m_0 out of the gather (bitwise equal, as m_j == m_0). Two
+            // written-out loops on purpose: a shared generic lambda compiled to other roundings.
 #pragma omp simd reduction(+ : ax, ay, nl)
             for (Index p = lb; p < le; ++p) {
                 const std::int32_t j = vl_j[p];

@@ -41,14 +41,10 @@ def analyze_run(h5_path, write=True) -> dict:
         res["fit_error"] = str(err)
     if "interior_pressure_eos" not in info and run.equilibrium and np.isfinite(R):
         # written before the mechanical (virial) pressure existed: its interior_pressure is the EOS one
-        from ._core import Drop
         from .experiment import interior_pressures
 
-        eq = run.equilibrium
         try:
-            drop = Drop(eq["positions"], velocities=eq["velocities"], temperature=eq["temperature"], mass=eq["mass"],
-                        density=eq["density"])
-            info = dict(info, **interior_pressures(drop, cfg, R))
+            info = dict(info, **interior_pressures(_equilibrium_drop(run, h5_path), cfg, R))
         except (KeyError, ValueError):
             info = {k: v for k, v in info.items() if k != "interior_pressure"}
     res["interior_pressure"] = p_in = float(info.get("interior_pressure", math.nan))
@@ -106,17 +102,22 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
     return "\n".join(lines)
 
 
-def load_initial_drop(path):
-    """The equilibrium drop of a run file (its /equilibrium group) and its info, for ``initial=``."""
+def _equilibrium_drop(run, path):
+    """The Drop stored in a run file's /equilibrium group."""
     from ._core import Drop
 
-    run = RunFile(path)
     eq = run.equilibrium
     missing = [k for k in ("positions", "velocities", "density", "temperature", "mass") if k not in eq]
     if missing:
         raise ValueError(f"initial: {path} holds no equilibrium drop (missing /equilibrium/{', '.join(missing)})")
-    drop = Drop(eq["positions"], velocities=eq["velocities"], temperature=eq["temperature"], mass=eq["mass"],
+    return Drop(eq["positions"], velocities=eq["velocities"], temperature=eq["temperature"], mass=eq["mass"],
                 density=eq["density"])
+
+
+def load_initial_drop(path):
+    """The equilibrium drop of a run file (its /equilibrium group) and its info, for ``initial=``."""
+    run = RunFile(path)
+    drop = _equilibrium_drop(run, path)
     info = dict(run.equilibrium_info)
     info.update(cached=False, initial_from=os.path.abspath(path))
     return drop, info
