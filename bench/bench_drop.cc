@@ -36,12 +36,14 @@ struct Options {
     Real aspect_ratio = 4.0;  // shear of the written run
     Index sample_every = 20;  // steps between time-series samples
     Index frame_every = 1000; // steps between frames
+    Real skin = Parameters().skin; // Verlet-list skin of the timed steps
 };
 
 [[noreturn]] void usage(int code)
 {
     std::printf(
         "usage: vdwdrop-bench [--particles N] [--threads N] [--steps K] [--repetitions R] [--kernel NAME]\n"
+        "                     [--skin S]\n"
         "                     [--output RUN.h5 [--aspect-ratio L] [--sample-every S] [--frame-every F]]\n"
         "Times neighbour build, density summation (h and H), a bare distance+dW/dr sweep and K full\n"
         "integrator steps of an N-particle lattice disc at the liquid density; prints one JSON line.\n"
@@ -83,6 +85,14 @@ Options parse(int argc, char** argv)
             o.aspect_ratio = std::strtod(v, &end);
             if (!end || *end || !(o.aspect_ratio > 0)) {
                 std::fprintf(stderr, "vdwdrop-bench: --aspect-ratio needs a number > 0, got '%s'\n", v);
+                std::exit(2);
+            }
+        }
+        else if (f == "--skin") {
+            char* end = nullptr;
+            o.skin = std::strtod(v, &end);
+            if (!end || *end || !(o.skin >= 0)) {
+                std::fprintf(stderr, "vdwdrop-bench: --skin needs a number >= 0, got '%s'\n", v);
                 std::exit(2);
             }
         }
@@ -265,6 +275,7 @@ int main(int argc, char** argv)
         // Full integrator steps of the standard case.
         Parameters sp;
         sp.kernel = o.kernel;
+        sp.skin = o.skin;
         Integrator integ(drop, sp);
         integ.run(1); // first evaluation and allocations outside the timing
         integ.reset_phase_times();
