@@ -5,6 +5,7 @@ time); and at N = 10000 with the same physics (h, H, a, b, k, T0 and drop area; 
 particle mass 1 -> 0.25, the settled threshold on kinetic energy per particle scaled with the mass).
 
     .venv/bin/python scripts/convergence_study.py OUTDIR [--threads N] [--reference RUN.h5]
+                                                  [--t-fit T] [--no-run]
 
 Runs that are complete in OUTDIR are reused; --reference reuses a finished dt = 0.005 run (for example
 the lambda0 = 4, eta = 1 run of `vdwdrop paper`). The N = 10000 case costs about 16 times the
@@ -18,23 +19,16 @@ import sys
 
 from vdwdrop import analysis
 from vdwdrop.io import RunFile
-from vdwdrop.sweep import _recorded_wall
+from vdwdrop.sweep import _completed, _recorded_wall
 
 CASES = {  # name: (overrides, start from the reference's equilibrium drop)
     "reference": ([], False),
     "dt0.0025": (["model.dt=0.0025", "experiment.sample_every=40"], True),
     "dt0.0025_shepard40": (["model.dt=0.0025", "model.shepard_every=40", "experiment.sample_every=40"], True),
-    "n10000": ( ["drop.nx=100", "drop.ny=100", "drop.spacing=0.375", "drop.mass=0.25",
-               "equilibrate.kinetic_per_particle=5e-6"], False),
+    "n10000": (["drop.nx=100", "drop.ny=100", "drop.spacing=0.375", "drop.mass=0.25",
+                "equilibrate.kinetic_per_particle=5e-6"], False),
 }
 COMMON = ["experiment.frame_every=5", "output.plots=false"]
-
-
-def completed(h5):
-    try:
-        return RunFile(h5).attrs.get("status") == "completed"
-    except (OSError, ValueError):
-        return False
 
 
 def main():
@@ -53,7 +47,7 @@ def main():
         out = os.path.join(args.outdir, name)
         h5 = os.path.join(out, "run.h5")
         files[name] = h5
-        if completed(h5) or args.no_run:
+        if _completed(h5) or args.no_run:
             continue
         cmd = [sys.executable, "-m", "vdwdrop", "run", "-q", "-o", out, "--threads", str(args.threads)]
         if same_drop:

@@ -175,16 +175,19 @@ const std::vector<Mat2>& Integrator::correction_matrices()
 void Integrator::update_verlet_list()
 {
     const RowMatrixX2& x = m_drop.positions();
-    const Index n = m_drop.size();
-    if (m_vl_valid) {
-        // Rebuild once some particle has moved more than skin/2: until then every pair closer
-        // than 2H is in the list.
-        const Real limit = 0.25 * m_p.skin * m_p.skin;
-        bool stale = false;
-        for (Index i = 0; i < n && !stale; ++i) stale = (x.row(i) - m_vl_x.row(i)).squaredNorm() > limit;
-        if (!stale) return;
-    }
+    if (lists_cover(x)) return;
     build_verlet_lists(RowMatrixX2(x));
+}
+
+bool Integrator::lists_cover(const RowMatrixX2& x) const
+{
+    // Until some particle has moved more than skin/2 from where the lists were built, every pair
+    // closer than 2H (2h) is in the long (short) list.
+    if (!m_vl_valid) return false;
+    const Real limit = 0.25 * m_p.skin * m_p.skin;
+    for (Index i = 0; i < x.rows(); ++i)
+        if ((x.row(i) - m_vl_x.row(i)).squaredNorm() > limit) return false;
+    return true;
 }
 
 RowMatrixX2 Integrator::verlet_reference() const { return m_vl_valid ? m_vl_x : RowMatrixX2(0, 2); }
@@ -763,12 +766,8 @@ VectorX Integrator::cohesive_density() const
     const Drop& d = m_drop;
     const Index n = d.size();
     const Real w0 = m_kernel_long.w(0);
-    bool lists_cover = m_vl_valid && m_vl_x.rows() == n;
-    const Real limit = 0.25 * m_p.skin * m_p.skin;
-    for (Index i = 0; i < n && lists_cover; ++i) lists_cover = (d.positions().row(i) - m_vl_x.row(i)).squaredNorm() <= limit;
-    if (lists_cover) {
-        // The long Verlet list still holds every pair closer than 2H (no particle has moved more
-        // than skin/2 since it was built): no cell list needed.
+    if (lists_cover(d.positions())) {
+        // The long Verlet list still holds every pair closer than 2H: no cell list needed.
         VectorX rhoH(n);
         const Real* x = d.positions().data();
         const Real* m = d.mass().data();

@@ -138,6 +138,8 @@ private:
     //! (F_ij: force on i from j, short-range and cohesive parts summed), serially.
     template <class F> void for_each_pair_force(F&& f);
     void update_verlet_list();
+    //! Do the current lists still hold every pair within the supports at positions x?
+    bool lists_cover(const RowMatrixX2& x) const;
     void build_verlet_lists(RowMatrixX2 reference);
     void pair_pass();
     template <KernelType K> void pair_pass_impl();

@@ -29,7 +29,8 @@ from ._core import Drop, Integrator, __version__
 from .config import default_config, integrator_kwargs, validate_config
 from .io import TIMESERIES
 
-__all__ = ["Interrupted", "equilibrate", "equilibration_dt", "interior_pressures", "oscillate", "OscillationResult", "cache_directory", "equilibrium_key", "sample"]
+__all__ = ["Interrupted", "equilibrate", "equilibration_dt", "interior_pressures",
+           "with_interior_pressures", "oscillate", "OscillationResult", "cache_directory", "equilibrium_key", "sample"]
 
 
 def _progress(total, desc, enabled):
@@ -114,9 +115,7 @@ def equilibrate(cfg=None, *, progress=False, use_cache=None, stop=None):
         try:
             drop, info = _load_drop(path)
             info["cached"] = True
-            if "interior_pressure_eos" not in info:  # cached before the virial pressure existed
-                info.update(interior_pressures(drop, cfg, info["radius"]))
-            return drop, info
+            return drop, with_interior_pressures(drop, cfg, info)
         except (OSError, ValueError, KeyError):
             warnings.warn(f"ignoring unreadable equilibrium cache {path}")
 
@@ -199,6 +198,14 @@ def interior_pressures(drop, cfg, radius) -> dict:
     inside = analysis.interior_mask(drop.positions, cfg["experiment"]["interior_radius"] * radius)
     p_vir = analysis.virial_pressure(drop.positions, drop.velocities, drop.mass, drop.density, integ.pair_virial(), inside)
     return {"interior_pressure": p_vir, "interior_pressure_eos": float(np.mean(integ.pressure()[inside]))}
+
+
+def with_interior_pressures(drop, cfg, info) -> dict:
+    """``info`` with interior_pressures(drop, ...) filled in where it was made before the virial
+    pressure existed (no interior_pressure_eos; its interior_pressure is then the EOS one)."""
+    if "interior_pressure_eos" in info:
+        return info
+    return dict(info, **interior_pressures(drop, cfg, info["radius"]))
 
 
 def sample(integ, drop, interior_radius) -> dict:

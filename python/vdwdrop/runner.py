@@ -12,7 +12,7 @@ import numpy as np
 from . import analysis
 from ._core import set_num_threads
 from .config import to_toml, validate_config
-from .experiment import equilibrate, oscillate
+from .experiment import equilibrate, oscillate, with_interior_pressures
 from .io import RunFile, RunWriter, write_xdmf
 
 __all__ = ["run_experiment", "analyze_run", "summary_text"]
@@ -40,12 +40,9 @@ def analyze_run(h5_path, write=True) -> dict:
         res["fit_ok"] = False
         res["fit_error"] = str(err)
     if "interior_pressure_eos" not in info and run.equilibrium and np.isfinite(R):
-        # written before the mechanical (virial) pressure existed: its interior_pressure is the EOS one
-        from .experiment import interior_pressures
-
         try:
-            info = dict(info, **interior_pressures(_equilibrium_drop(run, h5_path), cfg, R))
-        except (KeyError, ValueError):
+            info = with_interior_pressures(_equilibrium_drop(run, h5_path), cfg, info)
+        except (KeyError, ValueError):  # no usable drop: the stored EOS value is no Laplace pressure
             info = {k: v for k, v in info.items() if k != "interior_pressure"}
     res["interior_pressure"] = p_in = float(info.get("interior_pressure", math.nan))
     sigma_laplace = analysis.surface_tension_laplace(p_in, R) if np.isfinite(p_in) else math.nan
@@ -109,7 +106,7 @@ def _equilibrium_drop(run, path):
     eq = run.equilibrium
     missing = [k for k in ("positions", "velocities", "density", "temperature", "mass") if k not in eq]
     if missing:
-        raise ValueError(f"initial: {path} holds no equilibrium drop (missing /equilibrium/{', '.join(missing)})")
+        raise ValueError(f"{path} holds no equilibrium drop (missing /equilibrium/{', '.join(missing)})")
     return Drop(eq["positions"], velocities=eq["velocities"], temperature=eq["temperature"], mass=eq["mass"],
                 density=eq["density"])
 
@@ -117,7 +114,10 @@ def _equilibrium_drop(run, path):
 def load_initial_drop(path):
     """The equilibrium drop of a run file (its /equilibrium group) and its info, for ``initial=``."""
     run = RunFile(path)
-    drop = _equilibrium_drop(run, path)
+    try:
+        drop = _equilibrium_drop(run, path)
+    except ValueError as err:
+        raise ValueError(f"initial: {err}") from None
     info = dict(run.equilibrium_info)
     info.update(cached=False, initial_from=os.path.abspath(path))
     return drop, info
@@ -129,8 +129,9 @@ def run_experiment(cfg, outdir, *, progress=True, log=print, stop=None, resume=F
     A checkpoint ``outdir/checkpoint.h5`` is kept while the free run is under way (removed when it
     completes). ``resume=True`` continues from it, with the configuration stored there (``cfg`` may
     then only change output.threads). ``initial`` (a run file) starts from the equilibrium drop
-    stored there instead of equilibrating; its particle count must be drop.nx * drop.ny. ``stop`` is polled between chunks: when it returns True the run
-    checkpoints, closes its file as 'interrupted' and returns.
+    stored there instead of equilibrating; its particle count must be drop.nx * drop.ny. ``stop``
+    is polled between chunks: when it returns True the run checkpoints, closes its file as
+    'interrupted' and returns.
     """
     from .checkpoint import load_checkpoint
 
@@ -154,10 +155,7 @@ def run_experiment(cfg, outdir, *, progress=True, log=print, stop=None, resume=F
         n = cfg["drop"]["nx"] * cfg["drop"]["ny"]
         if len(drop) != n:
             raise ValueError(f"initial: {initial} holds {len(drop)} particles, the configuration drop.nx * drop.ny = {n}")
-        if "interior_pressure_eos" not in info:
-            from .experiment import interior_pressures
-
-            info.update(interior_pressures(drop, cfg, info["radius"]))
+        info = with_interior_pressures(drop, cfg, info)
     elif ck is None:
         drop, info = equilibrate(cfg, progress=progress, stop=stop)
     if ck is None:
