@@ -37,13 +37,15 @@ struct Options {
     Index sample_every = 20;  // steps between time-series samples
     Index frame_every = 1000; // steps between frames
     Real skin = Parameters().skin; // Verlet-list skin of the timed steps
+    int cohesive_every = 1;        // multiple time stepping of the cohesive force
+    Real short_skin = Parameters().short_skin; // skin of the short Verlet list
 };
 
 [[noreturn]] void usage(int code)
 {
     std::printf(
         "usage: vdwdrop-bench [--particles N] [--threads N] [--steps K] [--repetitions R] [--kernel NAME]\n"
-        "                     [--skin S]\n"
+        "                     [--skin S] [--short-skin S] [--cohesive-every K]\n"
         "                     [--output RUN.h5 [--aspect-ratio L] [--sample-every S] [--frame-every F]]\n"
         "Times neighbour build, density summation (h and H), a bare distance+dW/dr sweep and K full\n"
         "integrator steps of an N-particle lattice disc at the liquid density; prints one JSON line.\n"
@@ -96,6 +98,15 @@ Options parse(int argc, char** argv)
                 std::exit(2);
             }
         }
+        else if (f == "--short-skin") {
+            char* end = nullptr;
+            o.short_skin = std::strtod(v, &end);
+            if (!end || *end || !(o.short_skin >= 0)) {
+                std::fprintf(stderr, "vdwdrop-bench: --short-skin needs a number >= 0, got '%s'\n", v);
+                std::exit(2);
+            }
+        }
+        else if (f == "--cohesive-every") o.cohesive_every = int(parse_long("--cohesive-every", v, 1));
         else if (f == "--sample-every") o.sample_every = parse_long("--sample-every", v, 1);
         else if (f == "--frame-every") o.frame_every = parse_long("--frame-every", v, 1);
         else {
@@ -276,6 +287,8 @@ int main(int argc, char** argv)
         Parameters sp;
         sp.kernel = o.kernel;
         sp.skin = o.skin;
+        sp.cohesive_every = o.cohesive_every;
+        sp.short_skin = o.short_skin;
         Integrator integ(drop, sp);
         integ.run(1); // first evaluation and allocations outside the timing
         integ.reset_phase_times();
@@ -288,7 +301,7 @@ int main(int argc, char** argv)
         const double floor_step = best_of(o.repetitions, [&] { sink += integ.bare_sweep(); });
         const BuildInfo b = build_info();
 
-        std::printf("{\"particles\": %lld, \"threads\": %d, \"repetitions\": %d, \"steps\": %lld, \"kernel\": \"%s\", "
+        std::printf("{\"particles\": %lld, \"threads\": %d, \"cohesive_every\": %d, \"repetitions\": %d, \"steps\": %lld, \"kernel\": \"%s\", "
                     "\"short_pairs\": %lld, \"long_pairs\": %lld, "
                     "\"seconds_neighbour_build\": %.6g, \"seconds_density_short\": %.6g, \"seconds_density_long\": %.6g, "
                     "\"pairs_per_second_density_short\": %.6g, \"pairs_per_second_density_long\": %.6g, "
@@ -296,18 +309,18 @@ int main(int argc, char** argv)
                     "\"seconds_steps\": %.6g, \"seconds_per_step\": %.6g, \"particle_steps_per_second\": %.6g, "
                     "\"pairs_per_second_short\": %.6g, \"pairs_per_second_long\": %.6g, "
                     "\"step_over_bare_floor\": %.4g, "
-                    "\"phase_share\": {\"neighbours\": %.4f, \"pairs_and_cohesive\": %.4f, \"density\": %.4f, \"force\": %.4f, \"integration\": %.4f}, \"list_rebuilds\": %lld, "
+                    "\"phase_share\": {\"neighbours\": %.4f, \"pairs_and_cohesive\": %.4f, \"density\": %.4f, \"force\": %.4f, \"integration\": %.4f}, \"list_rebuilds\": %lld, \"short_list_rebuilds\": %lld, "
                     "\"version\": \"%s\", \"compiler\": \"%s\", \"flags\": \"%s\", \"checksum\": %.6g}\n",
-                    (long long)n, get_num_threads(), o.repetitions, (long long)o.steps, o.kernel.c_str(),
+                    (long long)n, get_num_threads(), o.cohesive_every, o.repetitions, (long long)o.steps, o.kernel.c_str(),
                     (long long)short_pairs, (long long)long_pairs, t_build, t_sum_short, t_sum_long,
                     double(short_pairs) / t_sum_short, double(long_pairs) / t_sum_long, t_bare_short, t_bare_long, floor_step,
                     t_steps, per_step, per_step > 0 ? double(n) / per_step : 0.0,
                     per_step > 0 ? double(integ.short_pairs()) / per_step : 0.0,
-                    per_step > 0 ? double(integ.long_pairs()) / per_step : 0.0,
+                    per_step > 0 ? double(integ.long_pairs()) / (per_step * o.cohesive_every) : 0.0,
                     floor_step > 0 ? per_step / floor_step : 0.0,
                     t_steps > 0 ? ph.neighbours / t_steps : 0.0, t_steps > 0 ? ph.pairs / t_steps : 0.0,
                     t_steps > 0 ? ph.density / t_steps : 0.0, t_steps > 0 ? ph.force / t_steps : 0.0,
-                    t_steps > 0 ? ph.integration / t_steps : 0.0, (long long)integ.list_rebuilds(), b.version.c_str(), b.compiler.c_str(),
+                    t_steps > 0 ? ph.integration / t_steps : 0.0, (long long)integ.list_rebuilds(), (long long)integ.short_list_rebuilds(), b.version.c_str(), b.compiler.c_str(),
                     b.flags.c_str(), sink + rho.sum());
         if (!o.output.empty()) {
             write_run(o, lattice_disc(o.particles, 1.894427), 1.894427);

@@ -3,9 +3,11 @@ at dt = 0.005 (the reference); at dt = 0.0025 from the same equilibrium drop (`-
 Shepard filter every 20 steps (so twice as often in time) and every 40 steps (the same interval in
 time); and at N = 10000 with the same physics (h, H, a, b, k, T0 and drop area; d0 0.75 -> 0.375,
 particle mass 1 -> 0.25, the settled threshold on kinetic energy per particle scaled with the mass).
+With --study mts, the same comparison for multiple time stepping of the cohesive force
+(model.cohesive_every = 5, 10, 20, each from the reference's equilibrium drop).
 
-    .venv/bin/python scripts/convergence_study.py OUTDIR [--threads N] [--reference RUN.h5]
-                                                  [--t-fit T] [--no-run]
+    .venv/bin/python scripts/convergence_study.py OUTDIR [--study convergence|mts] [--threads N]
+                                                  [--reference RUN.h5] [--t-fit T] [--no-run]
 
 Runs that are complete in OUTDIR are reused; --reference reuses a finished dt = 0.005 run (for example
 the lambda0 = 4, eta = 1 run of `vdwdrop paper`). The N = 10000 case costs about 16 times the
@@ -28,19 +30,23 @@ CASES = {  # name: (overrides, start from the reference's equilibrium drop)
     "n10000": (["drop.nx=100", "drop.ny=100", "drop.spacing=0.375", "drop.mass=0.25",
                 "equilibrate.kinetic_per_particle=5e-6"], False),
 }
+MTS_CASES = {"reference": ([], False)}
+MTS_CASES.update({f"cohesive_every{k}": ([f"model.cohesive_every={k}"], True) for k in (5, 10, 20)})
 COMMON = ["experiment.frame_every=5", "output.plots=false"]
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("outdir")
+    ap.add_argument("--study", choices=("convergence", "mts"), default="convergence")
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--reference", help="a finished dt = 0.005, N = 2500 run file to reuse")
     ap.add_argument("--t-fit", type=float, help="fit every case over 0 <= t <= T (default: the shortest run)")
     ap.add_argument("--no-run", action="store_true", help="only compare the runs in OUTDIR, finished or not")
     args = ap.parse_args()
     files = {}
-    for name, (sets, same_drop) in CASES.items():
+    cases = CASES if args.study == "convergence" else MTS_CASES
+    for name, (sets, same_drop) in cases.items():
         if name == "reference" and args.reference:
             files[name] = args.reference
             continue
@@ -69,15 +75,15 @@ def main():
         keep = ts["time"] <= t_fit + 1e-9
         rows[name] = analysis.fit_oscillation(ts["time"][keep], ts["aspect_ratio_fixed"][keep])
     ref = rows["reference"]
-    print("| case | N | dt | Shepard every | period | damping | Δperiod | Δdamping | run wall (s) | status |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| case | N | dt | Shepard every | cohesive every | period | damping | Δperiod | Δdamping | run wall (s) | status |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name, a in rows.items():
         run = runs[name]
         m = run.config["model"]
         n = run.config["drop"]["nx"] * run.config["drop"]["ny"]
         dp = (a["period"] - ref["period"]) / ref["period"]
         dg = (a["damping"] - ref["damping"]) / ref["damping"]
-        print(f"| {name} | {n} | {m['dt']} | {m['shepard_every']} steps | {a['period']:.2f} ± {a['period_err']:.2f} | "
+        print(f"| {name} | {n} | {m['dt']} | {m['shepard_every']} steps | {m.get('cohesive_every', 1)} | {a['period']:.2f} ± {a['period_err']:.2f} | "
               f"{a['damping']:.5f} ± {a['damping_err']:.1g} | {dp:+.2%} | {dg:+.2%} | {_recorded_wall(run):.0f} | "
               f"{run.attrs.get('status', '?')} |")
 

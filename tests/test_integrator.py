@@ -209,3 +209,22 @@ def test_cohesive_density_from_the_verlet_list_equals_the_cell_list_sum(drop_fac
     assert integ.energy()["cohesive"] == pytest.approx(fresh.energy()["cohesive"], rel=1e-13)
     d.positions[:] += 10.0  # a rigid shift moves every particle past skin/2: the cell-list path again
     assert np.allclose(integ.cohesive_density(), b, rtol=1e-12, atol=0)
+
+
+def test_short_list_skin_does_not_change_results(drop_factory):
+    # The short list's out-of-range slots add exact zeros to sums taken in slot order, so its skin
+    # and its rebuilds (from the long list) leave every result bitwise as it was.
+    results = []
+    for short_skin in (0.0, 0.2, 0.4):
+        d = drop_factory(16, jitter=0.02, seed=1)
+        d.velocities = np.random.default_rng(2).normal(0, 0.1, size=d.positions.shape)
+        integ = vdwdrop.Integrator(d, short_skin=short_skin)
+        integ.run(300)
+        results.append((d.positions.copy(), d.velocities.copy(), d.density.copy(), d.temperature.copy(),
+                        integ.short_list_rebuilds, integ.list_rebuilds))
+    assert results[0][4] > results[1][4] > results[2][4] == results[2][5]  # rebuilt as often as the skin asks
+    for other in results[1:]:
+        for a, b in zip(results[0][:4], other[:4]):
+            assert np.array_equal(a, b)
+    with pytest.raises(ValueError, match="short_skin"):
+        vdwdrop.Integrator(drop_factory(4), short_skin=0.5)  # more than skin

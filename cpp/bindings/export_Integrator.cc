@@ -50,6 +50,8 @@ py::dict parameters_dict(const Parameters& p)
     d["damping"] = p.damping;
     d["scheme"] = p.scheme;
     d["heat_regulariser"] = p.heat_regulariser;
+    d["cohesive_every"] = p.cohesive_every;
+    d["short_skin"] = p.short_skin;
     return d;
 }
 } // namespace
@@ -99,12 +101,17 @@ scheme : "leapfrog" (kick-drift-kick) or "predictor_corrector" (Heun, two evalua
 heat_regulariser : ε in the heat-conduction denominator r² + ε h² (0.01)
 kgc_none, kgc_full : KGC blend by the smaller eigenvalue λ of A_i: none for λ <= kgc_none, full
     for λ >= kgc_full, linear between (0.5, 0.75)
-skin : Verlet-list skin (0.4); speed only
+skin : skin of the long (2H) Verlet list (0.4); speed only
+short_skin : skin of the short (2h) Verlet list, in [0, skin] (0.2); speed only, results do not
+    depend on it
+cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force is summed every
+    this many steps and extrapolated linearly in between (leapfrog only; validated in
+    docs/validation.md)
 )pbdoc")
         .def(py::init([](Drop& drop, Real dt, const std::string& kernel, Real h, Real H, Real alpha, Real beta,
                          Real k, Real xi, Real kappa, Real eta, Real zeta, bool kgc, int shepard_every,
                          std::optional<Real> thermostat, Real damping, const std::string& scheme,
-                         Real heat_regulariser, Real kgc_none, Real kgc_full, Real skin) {
+                         Real heat_regulariser, Real kgc_none, Real kgc_full, Real skin, int cohesive_every, Real short_skin) {
                  Parameters p;
                  p.dt = dt;
                  p.kernel = kernel;
@@ -127,12 +134,15 @@ skin : Verlet-list skin (0.4); speed only
                  p.kgc_none = kgc_none;
                  p.kgc_full = kgc_full;
                  p.skin = skin;
+                 p.cohesive_every = cohesive_every;
+                 p.short_skin = short_skin;
                  return new Integrator(drop, p);
              }),
              "drop"_a, py::kw_only(), "dt"_a = 0.005, "kernel"_a = "hyperbolic", "h"_a = 1.35, "H"_a = 2.7,
              "alpha"_a = 2.0, "beta"_a = 0.5, "k"_a = 1.0, "xi"_a = 2.0, "kappa"_a = 5.0, "eta"_a = 1.0,
              "zeta"_a = 0.1, "kgc"_a = true, "shepard_every"_a = 20, "thermostat"_a = py::none(),
              "damping"_a = 0.0, "scheme"_a = "leapfrog", "heat_regulariser"_a = 0.01, "kgc_none"_a = 0.5, "kgc_full"_a = 0.75, "skin"_a = 0.4,
+             "cohesive_every"_a = 1, "short_skin"_a = 0.2,
              py::keep_alive<1, 2>())
         .def("run", &Integrator::run, "steps"_a, py::call_guard<py::gil_scoped_release>(), R"pbdoc(
 Advance ``steps`` steps (releases the GIL). On a numerical failure raises NumericalError naming
@@ -220,7 +230,28 @@ The force per unit length that the particles on the −n side of the line throug
             },
             "(N, 2) positions the Verlet lists were built at ((0, 2) before the first build); with the "
             "drop, the clock and the derivatives it restores a run bitwise.")
+        .def_property(
+            "cohesive_history",
+            [](const Integrator& i) {
+                const CohesiveHistory& h = i.cohesive_history();
+                return py::make_tuple(h.last_step, RowMatrixX2(h.last), h.previous_step, RowMatrixX2(h.previous));
+            },
+            [](Integrator& i, py::tuple t) {
+                if (py::len(t) != 4)
+                    throw std::invalid_argument("cohesive_history: a tuple (last_step, last, previous_step, previous)");
+                CohesiveHistory h;
+                const Index n = i.drop().size();
+                h.last_step = t[0].cast<Index>();
+                h.previous_step = t[2].cast<Index>();
+                if (h.last_step >= 0) h.last = to_rows2(t[1], "cohesive_history last", n);
+                if (h.previous_step >= 0) h.previous = to_rows2(t[3], "cohesive_history previous", n);
+                i.set_cohesive_history(h);
+            },
+            "Multiple time stepping state (last_step, last, previous_step, previous): the exact cohesive "
+            "accelerations (N, 2) of the last two samples, step -1 for an empty slot. Part of the state "
+            "that restores a run with cohesive_every > 1 bitwise.")
         .def_property_readonly("list_rebuilds", &Integrator::list_rebuilds)
+        .def_property_readonly("short_list_rebuilds", &Integrator::short_list_rebuilds)
         .def_property_readonly("short_pairs", &Integrator::short_pairs)
         .def_property_readonly("long_pairs", &Integrator::long_pairs)
         .def("phase_times", [](const Integrator& i) {

@@ -77,7 +77,7 @@ Integrator::Integrator(Drop& drop, Parameters params)
     if (drop.density_unset()) {
         // Summation density rho_i = sum_j m_j W_ij (self included).
         update_verlet_list();
-        pair_pass();
+        pair_pass(PairPassMode());
         const auto& m = drop.mass();
         const Real w0 = m_kernel.w(0);
         for (Index i = 0; i < n; ++i) {
@@ -154,7 +154,8 @@ const Derivatives& Integrator::derivatives()
 {
     if (!derivatives_current()) {
         check_state("before evaluating derivatives");
-        evaluate(false);
+        reset_cohesive_history();
+        evaluate(false, m_step, false);
         m_d_hash = state_hash();
     }
     return m_d;
@@ -175,8 +176,20 @@ const std::vector<Mat2>& Integrator::correction_matrices()
 void Integrator::update_verlet_list()
 {
     const RowMatrixX2& x = m_drop.positions();
-    if (lists_cover(x)) return;
-    build_verlet_lists(RowMatrixX2(x));
+    if (!lists_cover(x)) {
+        build_verlet_lists(RowMatrixX2(x));
+        return;
+    }
+    // The short list holds every pair closer than 2h until some particle has moved more than
+    // short_skin/2 from where it was built (and the long list, still valid, holds every pair
+    // closer than 2h + short_skin <= 2H at those positions).
+    const Real limit = 0.25 * m_p.short_skin * m_p.short_skin;
+    for (Index i = 0; i < x.rows(); ++i) {
+        if ((x.row(i) - m_nb_x.row(i)).squaredNorm() > limit) {
+            build_short_list(x);
+            return;
+        }
+    }
 }
 
 bool Integrator::lists_cover(const RowMatrixX2& x) const
@@ -210,60 +223,80 @@ void Integrator::build_verlet_lists(RowMatrixX2 reference)
     const RowMatrixX2& x = reference;
     const Index n = m_drop.size();
     const Real radius = 2 * m_p.H + m_p.skin;
-    const Real rs = 2 * m_p.h + m_p.skin;
     m_cells.build(x);
     m_vl_start.assign(static_cast<std::size_t>(n) + 1, 0);
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        Index c = 0;
+        m_cells.for_each_neighbour(x, i, radius, [&](Index, Real, Real, Real) { ++c; });
+        m_vl_start[static_cast<std::size_t>(i) + 1] = c;
+    }
+    for (Index i = 0; i < n; ++i) m_vl_start[static_cast<std::size_t>(i) + 1] += m_vl_start[static_cast<std::size_t>(i)];
+    m_vl_j.resize(static_cast<std::size_t>(m_vl_start.back()));
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        const auto first = static_cast<std::ptrdiff_t>(m_vl_start[static_cast<std::size_t>(i)]);
+        std::size_t p = static_cast<std::size_t>(first);
+        m_cells.for_each_neighbour(x, i, radius, [&](Index j, Real, Real, Real) { m_vl_j[p++] = static_cast<std::int32_t>(j); });
+        // Canonical order (increasing j): sums do not depend on the cell layout.
+        std::sort(m_vl_j.begin() + first, m_vl_j.begin() + static_cast<std::ptrdiff_t>(p));
+    }
+    m_vl_x = std::move(reference);
+    m_vl_valid = true;
+    ++m_rebuilds;
+    build_short_list(m_vl_x);
+}
+
+void Integrator::build_short_list(const RowMatrixX2& positions)
+{
+    // The long list's entries closer than 2h + short_skin, in its (increasing j) order. The test is
+    // evaluated once per entry (flags), so that counting and filling cannot disagree.
+    const Real* x = positions.data();
+    const Index n = m_drop.size();
+    const Real rs = 2 * m_p.h + m_p.short_skin, rs2 = rs * rs;
+    m_nb_keep.resize(m_vl_j.size());
     m_nb_start.assign(static_cast<std::size_t>(n) + 1, 0);
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
-        Index c = 0, cs = 0;
-        m_cells.for_each_neighbour(x, i, radius, [&](Index, Real, Real, Real r2) {
-            ++c;
-            cs += r2 < rs * rs;
-        });
-        m_vl_start[static_cast<std::size_t>(i) + 1] = c;
-        m_nb_start[static_cast<std::size_t>(i) + 1] = cs;
+        const Real xi = x[2 * i], yi = x[2 * i + 1];
+        Index c = 0;
+        for (Index p = m_vl_start[static_cast<std::size_t>(i)]; p < m_vl_start[static_cast<std::size_t>(i) + 1]; ++p) {
+            const std::int32_t j = m_vl_j[static_cast<std::size_t>(p)];
+            const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
+            const bool keep = dx * dx + dy * dy < rs2;
+            m_nb_keep[static_cast<std::size_t>(p)] = keep;
+            c += keep;
+        }
+        m_nb_start[static_cast<std::size_t>(i) + 1] = c;
     }
-    for (Index i = 0; i < n; ++i) {
-        m_vl_start[static_cast<std::size_t>(i) + 1] += m_vl_start[static_cast<std::size_t>(i)];
-        m_nb_start[static_cast<std::size_t>(i) + 1] += m_nb_start[static_cast<std::size_t>(i)];
-    }
-    m_vl_j.resize(static_cast<std::size_t>(m_vl_start.back()));
+    for (Index i = 0; i < n; ++i) m_nb_start[static_cast<std::size_t>(i) + 1] += m_nb_start[static_cast<std::size_t>(i)];
     const std::size_t total = static_cast<std::size_t>(m_nb_start.back());
     m_nb_j.resize(total);
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
-        const auto first = static_cast<std::ptrdiff_t>(m_vl_start[static_cast<std::size_t>(i)]);
-        const auto first_s = static_cast<std::ptrdiff_t>(m_nb_start[static_cast<std::size_t>(i)]);
-        std::size_t p = static_cast<std::size_t>(first), ps = static_cast<std::size_t>(first_s);
-        m_cells.for_each_neighbour(x, i, radius, [&](Index j, Real, Real, Real r2) {
-            m_vl_j[p++] = static_cast<std::int32_t>(j);
-            if (r2 < rs * rs) m_nb_j[ps++] = static_cast<std::int32_t>(j);
-        });
-        // Canonical order (increasing j): sums do not depend on the cell layout or rebuild time.
-        std::sort(m_vl_j.begin() + first, m_vl_j.begin() + static_cast<std::ptrdiff_t>(p));
-        std::sort(m_nb_j.begin() + first_s, m_nb_j.begin() + static_cast<std::ptrdiff_t>(ps));
+        std::size_t q = static_cast<std::size_t>(m_nb_start[static_cast<std::size_t>(i)]);
+        for (Index p = m_vl_start[static_cast<std::size_t>(i)]; p < m_vl_start[static_cast<std::size_t>(i) + 1]; ++p)
+            if (m_nb_keep[static_cast<std::size_t>(p)]) m_nb_j[q++] = m_vl_j[static_cast<std::size_t>(p)];
     }
     m_nb_dx.resize(total);
     m_nb_dy.resize(total);
     m_nb_w.resize(total);
     m_nb_gx.resize(total);
     m_nb_gy.resize(total);
-    m_vl_x = std::move(reference);
-    m_vl_valid = true;
-    ++m_rebuilds;
+    m_nb_x = positions;
+    ++m_short_rebuilds;
 }
 
-void Integrator::pair_pass()
+void Integrator::pair_pass(PairPassMode mode)
 {
     switch (m_kernel.type()) {
-    case KernelType::Hyperbolic: pair_pass_impl<KernelType::Hyperbolic>(); break;
-    case KernelType::CubicSpline: pair_pass_impl<KernelType::CubicSpline>(); break;
-    case KernelType::WendlandC2: pair_pass_impl<KernelType::WendlandC2>(); break;
+    case KernelType::Hyperbolic: pair_pass_impl<KernelType::Hyperbolic>(mode); break;
+    case KernelType::CubicSpline: pair_pass_impl<KernelType::CubicSpline>(mode); break;
+    case KernelType::WendlandC2: pair_pass_impl<KernelType::WendlandC2>(mode); break;
     }
 }
 
-template <KernelType K> void Integrator::pair_pass_impl()
+template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
 {
     // The short-range pair data (x_ij, W_ij, grad_i W_ij over r < 2h) on the short Verlet list, and
     // the cohesive acceleration du_i/dt = 2 a sum_j m_j grad_i W^H_ij over r < 2H on the long one
@@ -284,29 +317,54 @@ template <KernelType K> void Integrator::pair_pass_impl()
     Real *nb_gx = m_nb_gx.data(), *nb_gy = m_nb_gy.data();
     const Real m0 = m[0];
     const bool uniform_mass = std::all_of(m, m + n, [m0](Real v) { return v == m0; });
+    const bool cohesive = mode.cohesive;
+    if (mode.density) compute_volumes();
     Index short_pairs = 0, long_pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : short_pairs, long_pairs)
     for (Index i = 0; i < n; ++i) {
         const Real xi = x[2 * i], yi = x[2 * i + 1];
         const Index sb = m_nb_start[static_cast<std::size_t>(i)], se = m_nb_start[static_cast<std::size_t>(i) + 1];
         Index ns = 0;
+        // Two written-out loops (with and without W_ij) on purpose, as for the cohesive loops.
+        if (mode.weights) {
 #pragma omp simd reduction(+ : ns)
-        for (Index p = sb; p < se; ++p) {
-            const std::int32_t j = nb_j[p];
-            const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
-            const Real r2 = dx * dx + dy * dy;
-            const Real r = std::sqrt(r2);
-            // grad_i W_ij = (x_ij / r) dW/dr; coincident particles exert no gradient.
-            const Real inv_r = r > 0 ? 1 / r : Real(0);
-            const Real R = r * ihs;
-            const Real f = gs * Shape::df(R) * inv_r;
-            nb_dx[p] = dx;
-            nb_dy[p] = dy;
-            nb_w[p] = ws * Shape::f(R);
-            nb_gx[p] = f * dx;
-            nb_gy[p] = f * dy;
-            ns += r2 < rs2;
+            for (Index p = sb; p < se; ++p) {
+                const std::int32_t j = nb_j[p];
+                const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
+                const Real r2 = dx * dx + dy * dy;
+                const Real r = std::sqrt(r2);
+                // grad_i W_ij = (x_ij / r) dW/dr; coincident particles exert no gradient.
+                const Real inv_r = r > 0 ? 1 / r : Real(0);
+                const Real R = r * ihs;
+                const Real f = gs * Shape::df(R) * inv_r;
+                nb_dx[p] = dx;
+                nb_dy[p] = dy;
+                nb_w[p] = ws * Shape::f(R);
+                nb_gx[p] = f * dx;
+                nb_gy[p] = f * dy;
+                ns += r2 < rs2;
+            }
+        } else {
+#pragma omp simd reduction(+ : ns)
+            for (Index p = sb; p < se; ++p) {
+                const std::int32_t j = nb_j[p];
+                const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
+                const Real r2 = dx * dx + dy * dy;
+                const Real r = std::sqrt(r2);
+                const Real inv_r = r > 0 ? 1 / r : Real(0);
+                const Real R = r * ihs;
+                const Real f = gs * Shape::df(R) * inv_r;
+                nb_dx[p] = dx;
+                nb_dy[p] = dy;
+                nb_gx[p] = f * dx;
+                nb_gy[p] = f * dy;
+                ns += r2 < rs2;
+            }
         }
+        // The row's pair data are in L1 now: its density terms cost no second sweep from memory.
+        if (mode.density) density_row(i);
+        short_pairs += ns;
+        if (!cohesive) continue;
         const Index lb = m_vl_start[static_cast<std::size_t>(i)], le = m_vl_start[static_cast<std::size_t>(i) + 1];
         Real ax = 0, ay = 0;
         Index nl = 0;
@@ -341,11 +399,10 @@ template <KernelType K> void Integrator::pair_pass_impl()
         }
         m_acoh(i, 0) = gl * ax;
         m_acoh(i, 1) = gl * ay;
-        short_pairs += ns;
         long_pairs += nl;
     }
     m_short_pairs = short_pairs;
-    m_long_pairs = long_pairs;
+    if (cohesive) m_long_pairs = long_pairs;
 }
 
 Real Integrator::bare_sweep() const
@@ -410,56 +467,68 @@ void Integrator::shepard_filter()
     }
 }
 
-void Integrator::density_pass()
+void Integrator::compute_volumes()
 {
     const Index n = m_drop.size();
+    const VectorX& rho = m_drop.density();
+    const VectorX& m = m_drop.mass();
+    m_V.resize(static_cast<std::size_t>(n));
+    for (Index i = 0; i < n; ++i) m_V[static_cast<std::size_t>(i)] = m[i] / rho[i];
+}
+
+void Integrator::density_pass()
+{
+    compute_volumes();
+    const Index n = m_drop.size();
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) density_row(i);
+}
+
+inline void Integrator::density_row(Index i)
+{
     const RowMatrixX2& u = m_drop.velocities();
     const VectorX& rho = m_drop.density();
     const VectorX& T = m_drop.temperature();
-    const VectorX& m = m_drop.mass();
+    const Real* V = m_V.data();
     const Real k = m_p.k, b = m_p.beta, eta = m_p.eta;
     const Real bulk = m_p.zeta - eta; // zeta - (2/d) eta with d = 2
-    const bool kgc = m_p.kgc;
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-        // A_i = sum_j V_j grad_i W_ij (x) x_ji;  B_i = sum_j V_j u_ji (x) grad_i W_ij.
-        Real a00 = 0, a01 = 0, a10 = 0, a11 = 0;
-        Real b00 = 0, b01 = 0, b10 = 0, b11 = 0;
-        const Real uix = u(i, 0), uiy = u(i, 1);
-        for (Index p = m_nb_start[static_cast<std::size_t>(i)]; p < m_nb_start[static_cast<std::size_t>(i) + 1]; ++p) {
-            const std::size_t q = static_cast<std::size_t>(p);
-            const Index j = m_nb_j[q];
-            const Real V = m[j] / rho[j];
-            const Real gx = m_nb_gx[q], gy = m_nb_gy[q];
-            const Real xjx = -m_nb_dx[q], xjy = -m_nb_dy[q];
-            a00 += V * gx * xjx;
-            a01 += V * gx * xjy;
-            a10 += V * gy * xjx;
-            a11 += V * gy * xjy;
-            const Real ujx = u(j, 0) - uix, ujy = u(j, 1) - uiy;
-            b00 += V * ujx * gx;
-            b01 += V * ujx * gy;
-            b10 += V * ujy * gx;
-            b11 += V * ujy * gy;
-        }
-        Mat2 A, B;
-        A << a00, a01, a10, a11;
-        B << b00, b01, b10, b11;
-        const Mat2 L = kgc ? correction_from(A, m_p.kgc_none, m_p.kgc_full) : Mat2::Identity();
-        // Corrected velocity gradient (grad u)_i = B_i L_i^T (drho/dt comes in the force pass,
-        // with the symmetric G_ij of the momentum equation).
-        const Mat2 J = B * L.transpose();
-        // tau = eta (J + J^T) + (zeta - eta) tr(J) I;  S = -p I + tau;  P = S / rho^2,
-        // with the repulsive pressure p = rho k T / (1 - b rho) (physics.md section 3).
-        const Real pr = rho[i] * k * T[i] / (1 - b * rho[i]);
-        Mat2 S = eta * (J + J.transpose());
-        const Real iso = bulk * J.trace() - pr;
-        S(0, 0) += iso;
-        S(1, 1) += iso;
-        m_L[static_cast<std::size_t>(i)] = L;
-        m_gradu[static_cast<std::size_t>(i)] = J;
-        m_P[static_cast<std::size_t>(i)] = S / (rho[i] * rho[i]);
+    // A_i = sum_j V_j grad_i W_ij (x) x_ji;  B_i = sum_j V_j u_ji (x) grad_i W_ij.
+    Real a00 = 0, a01 = 0, a10 = 0, a11 = 0;
+    Real b00 = 0, b01 = 0, b10 = 0, b11 = 0;
+    const Real uix = u(i, 0), uiy = u(i, 1);
+    for (Index p = m_nb_start[static_cast<std::size_t>(i)]; p < m_nb_start[static_cast<std::size_t>(i) + 1]; ++p) {
+        const std::size_t q = static_cast<std::size_t>(p);
+        const Index j = m_nb_j[q];
+        const Real Vj = V[j];
+        const Real gx = m_nb_gx[q], gy = m_nb_gy[q];
+        const Real xjx = -m_nb_dx[q], xjy = -m_nb_dy[q];
+        a00 += Vj * gx * xjx;
+        a01 += Vj * gx * xjy;
+        a10 += Vj * gy * xjx;
+        a11 += Vj * gy * xjy;
+        const Real ujx = u(j, 0) - uix, ujy = u(j, 1) - uiy;
+        b00 += Vj * ujx * gx;
+        b01 += Vj * ujx * gy;
+        b10 += Vj * ujy * gx;
+        b11 += Vj * ujy * gy;
     }
+    Mat2 A, B;
+    A << a00, a01, a10, a11;
+    B << b00, b01, b10, b11;
+    const Mat2 L = m_p.kgc ? correction_from(A, m_p.kgc_none, m_p.kgc_full) : Mat2::Identity();
+    // Corrected velocity gradient (grad u)_i = B_i L_i^T (drho/dt comes in the force pass,
+    // with the symmetric G_ij of the momentum equation).
+    const Mat2 J = B * L.transpose();
+    // tau = eta (J + J^T) + (zeta - eta) tr(J) I;  S = -p I + tau;  P = S / rho^2,
+    // with the repulsive pressure p = rho k T / (1 - b rho) (physics.md section 3).
+    const Real pr = rho[i] * k * T[i] / (1 - b * rho[i]);
+    Mat2 S = eta * (J + J.transpose());
+    const Real iso = bulk * J.trace() - pr;
+    S(0, 0) += iso;
+    S(1, 1) += iso;
+    m_L[static_cast<std::size_t>(i)] = L;
+    m_gradu[static_cast<std::size_t>(i)] = J;
+    m_P[static_cast<std::size_t>(i)] = S / (rho[i] * rho[i]);
 }
 
 void Integrator::force_pass()
@@ -514,17 +583,54 @@ void Integrator::force_pass()
     }
 }
 
-void Integrator::evaluate(bool shepard)
+void Integrator::reset_cohesive_history() noexcept { m_coh = CohesiveHistory(); }
+
+void Integrator::set_cohesive_history(const CohesiveHistory& history)
+{
+    const Index n = m_drop.size();
+    const bool last_ok = history.last_step < 0 || history.last.rows() == n;
+    const bool prev_ok = history.previous_step < 0 || (history.previous.rows() == n && history.last_step > history.previous_step);
+    if (!last_ok || !prev_ok || (history.previous_step >= 0 && history.last_step < 0))
+        throw std::invalid_argument("cohesive history: arrays must have one row per particle and the previous "
+                                    "sample's step must precede the last one's");
+    m_coh = history;
+    if (m_coh.last_step < 0) m_coh.last.resize(0, 2);
+    if (m_coh.previous_step < 0) m_coh.previous.resize(0, 2);
+}
+
+void Integrator::evaluate(bool shepard, Index at_step, bool weights)
 {
     Clock clock;
     update_verlet_list();
     m_times.neighbours += clock.lap();
-    pair_pass();
+    const int every = m_p.cohesive_every;
+    const bool sample = every == 1 || m_coh.last_step < 0 || at_step % every == 0;
+    // Without a Shepard filter in between, the density rows are fused into the pair pass.
+    if (!shepard) check_state("in the derivative evaluation");
+    pair_pass({sample, weights || shepard, !shepard});
+    if (every > 1) {
+        if (sample) {
+            if (m_coh.last_step >= 0 && m_coh.last_step < at_step) {
+                m_coh.previous_step = m_coh.last_step;
+                std::swap(m_coh.previous, m_coh.last);
+            }
+            m_coh.last_step = at_step;
+            m_coh.last = m_acoh;
+        } else if (m_coh.previous_step >= 0) {
+            // a(s) = a(s1) + (s - s1) (a(s1) - a(s0)) / (s1 - s0)
+            const Real c = Real(at_step - m_coh.last_step) / Real(m_coh.last_step - m_coh.previous_step);
+            m_acoh = m_coh.last + c * (m_coh.last - m_coh.previous);
+        } else {
+            m_acoh = m_coh.last;
+        }
+    }
     m_times.pairs += clock.lap();
-    if (shepard) shepard_filter();
-    check_state("in the derivative evaluation");
-    density_pass();
-    m_times.density += clock.lap();
+    if (shepard) {
+        shepard_filter();
+        check_state("in the derivative evaluation");
+        density_pass();
+        m_times.density += clock.lap();
+    }
     force_pass();
     m_times.force += clock.lap();
     m_have_d = true;
@@ -555,7 +661,8 @@ void Integrator::step_leapfrog()
     d.density() += half * m_d.density_rate;
     d.temperature() += half * m_d.temperature_rate;
     m_times.integration += clock.lap();
-    evaluate(false);
+    // W_ij only when the Shepard filter at the end of the step needs them.
+    evaluate(false, m_step + 1, shepard_due());
     clock.lap();
     d.velocities() = m_half_u + half * m_d.acceleration;
     d.density() = m_half_rho + half * m_d.density_rate;
@@ -570,7 +677,7 @@ void Integrator::step_predictor_corrector()
 {
     // Heun: y* = y0 + dt f(y0);  y1 = y0 + dt/2 (f(y0) + f(y*)).
     Drop& d = m_drop;
-    evaluate(shepard_due());
+    evaluate(shepard_due(), m_step, false);
     Clock clock;
     const RowMatrixX2 x0 = d.positions(), u0 = d.velocities();
     const VectorX rho0 = d.density(), T0 = d.temperature();
@@ -582,7 +689,7 @@ void Integrator::step_predictor_corrector()
     d.temperature() = T0 + dt * d0.temperature_rate;
     const RowMatrixX2 u_pred = d.velocities();
     m_times.integration += clock.lap();
-    evaluate(false);
+    evaluate(false, m_step + 1, false);
     clock.lap();
     d.positions() = x0 + 0.5 * dt * (u0 + u_pred);
     d.velocities() = u0 + 0.5 * dt * (d0.acceleration + m_d.acceleration);
@@ -640,18 +747,22 @@ void Integrator::run(Index steps)
     const bool leapfrog = m_p.scheme == "leapfrog";
     if (leapfrog && !derivatives_current()) {
         check_state("before the first step");
-        evaluate(false);
+        reset_cohesive_history();
+        evaluate(false, m_step, false);
     }
     Drop& d = m_drop;
     RowMatrixX2 bx, bu;
     VectorX brho, bT;
     Derivatives bd;
+    CohesiveHistory bcoh;
+    const bool mts = m_p.cohesive_every > 1;
     for (Index s = 0; s < steps; ++s) {
         bx = d.positions();
         bu = d.velocities();
         brho = d.density();
         bT = d.temperature();
         bd = m_d;
+        if (mts) bcoh = m_coh;
         const bool had_d = m_have_d;
         try {
             if (leapfrog)
@@ -666,6 +777,7 @@ void Integrator::run(Index steps)
             d.temperature() = bT;
             d.refresh_thermal_energy();
             m_d = bd;
+            if (mts) m_coh = bcoh;
             m_have_d = had_d;
             m_d_hash = state_hash();
             throw;

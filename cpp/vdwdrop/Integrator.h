@@ -40,25 +40,45 @@ struct Derivatives {
     VectorX temperature_rate; //!< dT/dt = (deps/dt) / c
 };
 
+//! Exact cohesive accelerations of the last two samples of a trajectory under multiple time
+//! stepping (cohesive_every > 1); step < 0 marks an empty slot. Part of the integrator state for
+//! bitwise restarts.
+struct CohesiveHistory {
+    Index last_step = -1;
+    RowMatrixX2 last;
+    Index previous_step = -1;
+    RowMatrixX2 previous;
+};
+
 //! Wall-clock seconds spent in each phase since construction (or the last reset).
-//! neighbours: Verlet-list rebuilds; pairs: the fused pass over the Verlet list (short-range pair
-//! list and cohesive force); density: correction/density pass; force: short-range force pass.
+//! neighbours: Verlet-list rebuilds; pairs: the fused pass over the Verlet lists (short-range pair
+//! data, each row's density/correction terms, cohesive force); density: the separate
+//! density/correction pass after a Shepard filter inside an evaluation (predictor-corrector only);
+//! force: short-range force pass.
 struct PhaseTimes {
     double neighbours = 0, pairs = 0, density = 0, force = 0, integration = 0;
 };
 
 //! Advances a Drop in time. Holds a reference to the drop, which must outlive it.
 /*! One evaluation of the derivatives, in this order:
-    1. Verlet list (r < 2H + skin, each particle's neighbours sorted by index) rebuilt from the
-       cell list when some particle has moved more than skin/2 since the last build;
+    1. Verlet lists, each particle's neighbours sorted by index: the long one (r < 2H + skin)
+       rebuilt from the cell list when some particle has moved more than skin/2 since its build,
+       the short one (r < 2h + short_skin) from the long one when some particle has moved more
+       than short_skin/2 since its build;
     2. pair pass over the Verlet list: the short-range pair list (r < 2h, with W_ij and
        grad_i W_ij) and the cohesive acceleration 2 a sum_j m_j grad_i W^H_ij (r < 2H);
     3. Shepard filter if due (predictor-corrector; the leapfrog filters at the end of the step):
        rho_i <- sum_j m_j W_ij / sum_j V_j W_ij;
     4. density/correction pass: A_i, L_i, (grad u)_i, drho_i/dt, stress S_i, P_i = S_i / rho_i^2;
     5. force pass: short-range momentum, work and heat terms with G_ij = (L_i + L_j)/2 grad_i W_ij.
+    With cohesive_every = k > 1 (multiple time stepping, leapfrog only), step 2 sums the cohesive
+    force only at steps that are multiples of k and at the first evaluation of a trajectory; in
+    between it is extrapolated linearly in the step number from the last two such samples,
+    a(s) = a(s1) + (s - s1) (a(s1) - a(s0)) / (s1 - s0) (held at a(s1) while there is one sample).
     Each particle gathers over its neighbours in increasing index; no atomics. Results therefore do
-    not depend on the thread count, the skin, or when the Verlet list was rebuilt.
+    not depend on the thread count. The short list's skin and rebuilds do not change them either
+    (its out-of-range slots add exact zeros to sums taken in slot order); the long list's change
+    them at round-off, as its cohesive sums are vectorised over the slots.
 */
 class Integrator {
 public:
@@ -129,11 +149,21 @@ public:
     //! The floor any implementation of the model pays: one sweep over the current Verlet lists
     //! computing only distances and dW/dr (short and long), summed. Returns the sum (for the bench).
     Real bare_sweep() const;
-    //! Verlet-list rebuilds since construction.
+    //! Multiple-time-stepping state (empty slots with cohesive_every = 1).
+    const CohesiveHistory& cohesive_history() const noexcept { return m_coh; }
+    //! Restore it (checkpoints); arrays must have one row per particle, steps be ordered.
+    void set_cohesive_history(const CohesiveHistory& history);
+    //! Verlet-list rebuilds since construction (long list; the short one with it and in between).
     Index list_rebuilds() const noexcept { return m_rebuilds; }
+    Index short_list_rebuilds() const noexcept { return m_short_rebuilds; }
 
 private:
-    void evaluate(bool shepard);
+    //! Derivatives of the current state, which is the state after step `at_step` of a continuous
+    //! trajectory (the cohesive schedule of multiple time stepping depends on it).
+    //! weights: also W_ij (for a Shepard filter after it).
+    void evaluate(bool shepard, Index at_step, bool weights);
+    //! Start a new trajectory: the next evaluation samples the cohesive force exactly.
+    void reset_cohesive_history() noexcept;
     //! Calls f(i, j, x_ij, F_ij) for every ordered pair of the current lists with a nonzero force
     //! (F_ij: force on i from j, short-range and cohesive parts summed), serially.
     template <class F> void for_each_pair_force(F&& f);
@@ -141,11 +171,23 @@ private:
     //! Do the current lists still hold every pair within the supports at positions x?
     bool lists_cover(const RowMatrixX2& x) const;
     void build_verlet_lists(RowMatrixX2 reference);
-    void pair_pass();
-    template <KernelType K> void pair_pass_impl();
+    //! The short list from the long one, at positions x.
+    void build_short_list(const RowMatrixX2& x);
+    //! What a pair pass computes besides the short-range pair data x_ij and grad_i W_ij.
+    struct PairPassMode {
+        bool cohesive = true; //!< the cohesive acceleration (otherwise m_acoh is left as it is)
+        bool weights = true;  //!< W_ij (the Shepard filter and the summation density use them)
+        bool density = false; //!< each row's density/correction terms too (density_row)
+    };
+    void pair_pass(PairPassMode mode);
+    template <KernelType K> void pair_pass_impl(PairPassMode mode);
     template <KernelType K> Real bare_sweep_impl() const;
     void shepard_filter();
     void density_pass();
+    //! V_j = m_j / rho_j, once per particle for the density rows.
+    void compute_volumes();
+    //! A_i, L_i, (grad u)_i, S_i and P_i of particle i from its pair data (physics.md section 4).
+    void density_row(Index i);
     void force_pass();
     void step_leapfrog();
     void step_predictor_corrector();
@@ -162,20 +204,24 @@ private:
     Real m_inv_b;
 
     CellList m_cells;
-    // Verlet lists (CSR, sorted by j): long r < 2H + skin, short r < 2h + skin, and the positions
-    // they were built at.
+    // Verlet lists (CSR, sorted by j): long r < 2H + skin, short r < 2h + short_skin, and the
+    // positions each was built at.
     std::vector<Index> m_vl_start, m_nb_start;
     std::vector<std::int32_t> m_vl_j, m_nb_j;
-    RowMatrixX2 m_vl_x;
+    RowMatrixX2 m_vl_x, m_nb_x;
+    std::vector<unsigned char> m_nb_keep; //!< scratch of the short-list build
+    Index m_short_rebuilds = 0;
     bool m_vl_valid = false;
     Index m_rebuilds = 0;
     // Short-range pair data on the short Verlet list's slots: x_ij, W_ij, grad_i W_ij, all exactly
     // zero for candidates at r >= 2h, so the passes over them need no branch.
     std::vector<Real> m_nb_dx, m_nb_dy, m_nb_w, m_nb_gx, m_nb_gy;
-    RowMatrixX2 m_acoh; //!< cohesive acceleration of the last pair pass
+    RowMatrixX2 m_acoh; //!< cohesive acceleration of the last evaluation (summed or extrapolated)
+    CohesiveHistory m_coh;
 
     // Per-particle scratch of one evaluation.
     std::vector<Mat2> m_L, m_gradu, m_P;
+    std::vector<Real> m_V;
     Derivatives m_d;
     RowMatrixX2 m_half_u; //!< leapfrog half-step fields
     VectorX m_half_rho, m_half_T;

@@ -33,7 +33,12 @@ struct Parameters {
     Real damping = 0.0;                //!< velocity damping rate: u <- u exp(-damping dt) each step
     std::string scheme = "leapfrog";   //!< "leapfrog" (kick-drift-kick) or "predictor_corrector"
     Real heat_regulariser = 0.01;      //!< eps in r^2 + eps h^2 of the heat-conduction denominator
-    Real skin = 0.4;                   //!< Verlet-list skin; speed only, results do not depend on it
+    Real skin = 0.4;                   //!< skin of the long (2H) Verlet list; speed only
+    //! Skin of the short (2h) Verlet list, rebuilt from the long one; speed only, <= skin.
+    Real short_skin = 0.2;
+    //! Multiple time stepping: the cohesive force is summed every `cohesive_every` steps and
+    //! extrapolated linearly in between (1 = every step, the exact scheme; leapfrog only).
+    int cohesive_every = 1;
 
     //! Heat capacity per unit mass c = xi k / 2, so that eps = c T.
     Real heat_capacity() const noexcept { return 0.5 * xi * k; }

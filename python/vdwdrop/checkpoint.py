@@ -2,7 +2,8 @@
 
 A checkpoint (schema ``vdwdrop-checkpoint/1``, HDF5) holds the particle state, the integrator
 state (time, step, the derivatives the leapfrog's next kick uses, the Verlet-list reference
-positions; the Shepard schedule follows from the step count), the resolved configuration, and the
+positions, the cohesive samples of multiple time stepping; the Shepard schedule follows from the
+step count), the resolved configuration, and the
 analysis state of the run (interior radius, samples and frames already in the run file).
 """
 
@@ -45,6 +46,10 @@ def save_checkpoint(path, integ, drop, config: dict, config_toml: str, state: di
         g.attrs["step"] = integ.step_count
         g["acceleration"], g["density_rate"], g["temperature_rate"] = acc, drho, dT
         g["verlet_reference"] = integ.verlet_reference
+        last_step, last, previous_step, previous = integ.cohesive_history
+        c = g.create_group("cohesive_history")
+        c.attrs["last_step"], c.attrs["previous_step"] = last_step, previous_step
+        c["last"], c["previous"] = last, previous
         s = f.create_group("state")
         for k, v in state.items():
             s.attrs[k] = v
@@ -78,10 +83,19 @@ def load_checkpoint(path) -> dict:
                 "step": int(f["integrator"].attrs["step"]),
                 "derivatives": tuple(f["integrator"][k][()] for k in ("acceleration", "density_rate", "temperature_rate")),
                 "verlet_reference": f["integrator/verlet_reference"][()],
+                "cohesive_history": _cohesive_history(f["integrator"]),
                 "state": {k: (v.item() if hasattr(v, "item") else v) for k, v in f["state"].attrs.items()},
             }
         except KeyError as err:
             raise CheckpointError(f"{path}: incomplete checkpoint: {err}") from None
+
+
+def _cohesive_history(g):
+    """(last_step, last, previous_step, previous), or None in checkpoints written before the option."""
+    if "cohesive_history" not in g:
+        return None
+    c = g["cohesive_history"]
+    return (int(c.attrs["last_step"]), c["last"][()], int(c.attrs["previous_step"]), c["previous"][()])
 
 
 def restore_integrator(ck: dict, integrator_factory):
@@ -93,4 +107,6 @@ def restore_integrator(ck: dict, integrator_factory):
     integ.set_clock(ck["time"], ck["step"])
     integ.verlet_reference = ck["verlet_reference"]
     integ.set_derivatives(*ck["derivatives"])
+    if ck.get("cohesive_history") is not None:
+        integ.cohesive_history = ck["cohesive_history"]
     return drop, integ

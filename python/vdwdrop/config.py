@@ -75,6 +75,7 @@ OPTIONS: list[Option] = [
     Option("model.force_dt", bool, False, "-", "Run even when dt exceeds the stability limits of physics.md section 6 at the liquid density of drop.temperature (otherwise refused)."),
     Option("model.heat_regulariser", float, 0.01, "-", "eps in the heat-conduction denominator r^2 + eps h^2.", "> 0", _pos),
     Option("model.skin", float, 0.4, "length", "Verlet-list skin (speed only).", ">= 0", _nonneg),
+    Option("model.cohesive_every", int, 1, "steps", "Multiple time stepping: sum the cohesive force every this many steps, extrapolated linearly between (1 = every step, the exact scheme; leapfrog only; validated in docs/validation.md).", ">= 1", lambda v: v >= 1),
     # drop: the initial lattice
     Option("drop.nx", int, 50, "particles", "Lattice columns.", ">= 2", lambda v: v >= 2),
     Option("drop.ny", int, 50, "particles", "Lattice rows.", ">= 2", lambda v: v >= 2),

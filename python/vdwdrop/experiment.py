@@ -62,6 +62,8 @@ def equilibrium_key(cfg) -> str:
     """Hash of every parameter that shapes the equilibrium drop (and the vdwdrop version)."""
     eq = {k: v for k, v in cfg["equilibrate"].items() if k not in ("cache", "cache_dir", "dt")}
     model = dict(cfg["model"], dt=equilibration_dt(cfg))
+    if model.get("cohesive_every") == 1:
+        del model["cohesive_every"]  # the exact default: keys of drops cached before the option stay valid
     blob = json.dumps({"model": model, "drop": cfg["drop"], "equilibrate": eq, "version": __version__},
                       sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()[:20]
