@@ -4,7 +4,8 @@ Shepard filter every 20 steps (so twice as often in time) and every 40 steps (th
 time); and at N = 10000 with the same physics (h, H, a, b, k, T0 and drop area; d0 0.75 -> 0.375,
 particle mass 1 -> 0.25, the settled threshold on kinetic energy per particle scaled with the mass).
 With --study mts, the same comparison for multiple time stepping of the cohesive force
-(model.cohesive_every = 5, 10, 20, each from the reference's equilibrium drop).
+(model.cohesive_every = 5, 10, 20, each from the reference's equilibrium drop), with two round-off
+controls (the exact scheme at Verlet skins 0.3 and 0.5).
 
     .venv/bin/python scripts/convergence_study.py OUTDIR [--study convergence|mts] [--threads N]
                                                   [--reference RUN.h5] [--t-fit T] [--no-run]
@@ -19,6 +20,8 @@ import os
 import subprocess
 import sys
 
+import numpy as np
+
 from vdwdrop import analysis
 from vdwdrop.io import RunFile
 from vdwdrop.sweep import _completed, _recorded_wall
@@ -32,6 +35,9 @@ CASES = {  # name: (overrides, start from the reference's equilibrium drop)
 }
 MTS_CASES = {"reference": ([], False)}
 MTS_CASES.update({f"cohesive_every{k}": ([f"model.cohesive_every={k}"], True) for k in (5, 10, 20)})
+# Round-off controls: the exact scheme with other long-list skins, which change the lanes of its
+# vectorised cohesive sums and so the results at round-off: the spread a perturbation of 1e-16 grows to.
+MTS_CASES.update({f"skin{s}": ([f"model.skin={s}"], True) for s in (0.3, 0.5)})
 COMMON = ["experiment.frame_every=5", "output.plots=false"]
 
 
@@ -86,6 +92,22 @@ def main():
         print(f"| {name} | {n} | {m['dt']} | {m['shepard_every']} steps | {m.get('cohesive_every', 1)} | {a['period']:.2f} ± {a['period_err']:.2f} | "
               f"{a['damping']:.5f} ± {a['damping_err']:.1g} | {dp:+.2%} | {dg:+.2%} | {_recorded_wall(run):.0f} | "
               f"{run.attrs.get('status', '?')} |")
+    # How far each run's ln(lambda) is from the reference's up to time t (samples at equal times).
+    ref_ts = runs["reference"].timeseries
+    marks = (10, 50, 100, 200, 400)
+    print("\nmax |Δ ln λ| against the reference up to time t")
+    print("| case | " + " | ".join(f"t ≤ {m}" for m in marks) + " |")
+    print("|---|" + "---|" * len(marks))
+    for name, run in runs.items():
+        if name == "reference":
+            continue
+        ts = run.timeseries
+        n = min(len(ts["time"]), len(ref_ts["time"]))
+        if not np.allclose(ts["time"][:n], ref_ts["time"][:n]):
+            continue  # sampled at other times (the dt cases)
+        d = np.abs(np.log(ts["aspect_ratio_fixed"][:n]) - np.log(ref_ts["aspect_ratio_fixed"][:n]))
+        t = ts["time"][:n]
+        print(f"| {name} | " + " | ".join(f"{d[t <= m + 1e-9].max():.1e}" for m in marks) + " |")
 
 
 if __name__ == "__main__":

@@ -31,9 +31,12 @@ def read_all(h5):
     return run.timeseries, run.frames
 
 
-def test_stopped_and_resumed_run_is_bitwise_the_uninterrupted_one(tmp_path):
+# cohesive_every = 7 does not divide the sampling interval (20 steps): checkpoints fall inside the
+# multiple time stepping's blocks, whose cohesive samples the checkpoint must carry.
+@pytest.mark.parametrize("extra", [[], ["model.cohesive_every=7"]])
+def test_stopped_and_resumed_run_is_bitwise_the_uninterrupted_one(tmp_path, extra):
     cache = tmp_path / "cache"
-    full = run_experiment(small_cfg(cache), tmp_path / "full", progress=False, log=lambda *a: None)
+    full = run_experiment(small_cfg(cache, extra), tmp_path / "full", progress=False, log=lambda *a: None)
     assert full["status"] == "completed" and not (tmp_path / "full" / "checkpoint.h5").exists()
     calls = []
 
@@ -41,7 +44,7 @@ def test_stopped_and_resumed_run_is_bitwise_the_uninterrupted_one(tmp_path):
         calls.append(1)
         return len(calls) > 57  # in the middle of the free run (a call per sample), between checkpoints
 
-    part = run_experiment(small_cfg(cache), tmp_path / "part", progress=False, log=lambda *a: None,
+    part = run_experiment(small_cfg(cache, extra), tmp_path / "part", progress=False, log=lambda *a: None,
                           stop=stop_after_a_while)
     assert part["status"] == "interrupted"
     with h5py.File(part["h5"], "r") as f:
