@@ -19,6 +19,7 @@
 #include <map>
 #include <numeric>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,7 +39,7 @@ struct Options {
     Index frame_every = 1000; // steps between frames
     Real skin = Parameters().skin; // Verlet-list skin of the timed steps
     int cohesive_every = 1;        // multiple time stepping of the cohesive force
-    Real short_skin = Parameters().short_skin; // skin of the short Verlet list
+    std::optional<Real> short_skin; // skin of the short Verlet list (unset: the default)
 };
 
 [[noreturn]] void usage(int code)
@@ -65,6 +66,17 @@ long parse_long(const char* flag, const char* value, long min)
     return v;
 }
 
+double parse_double(const char* flag, const char* value, double min, bool strict)
+{
+    char* end = nullptr;
+    const double v = std::strtod(value, &end);
+    if (!end || *end || !(strict ? v > min : v >= min)) {
+        std::fprintf(stderr, "vdwdrop-bench: %s needs a number %s %g, got '%s'\n", flag, strict ? ">" : ">=", min, value);
+        std::exit(2);
+    }
+    return v;
+}
+
 Options parse(int argc, char** argv)
 {
     Options o;
@@ -82,30 +94,9 @@ Options parse(int argc, char** argv)
         else if (f == "--repetitions") o.repetitions = int(parse_long("--repetitions", v, 1));
         else if (f == "--kernel") o.kernel = v;
         else if (f == "--output") o.output = v;
-        else if (f == "--aspect-ratio") {
-            char* end = nullptr;
-            o.aspect_ratio = std::strtod(v, &end);
-            if (!end || *end || !(o.aspect_ratio > 0)) {
-                std::fprintf(stderr, "vdwdrop-bench: --aspect-ratio needs a number > 0, got '%s'\n", v);
-                std::exit(2);
-            }
-        }
-        else if (f == "--skin") {
-            char* end = nullptr;
-            o.skin = std::strtod(v, &end);
-            if (!end || *end || !(o.skin >= 0)) {
-                std::fprintf(stderr, "vdwdrop-bench: --skin needs a number >= 0, got '%s'\n", v);
-                std::exit(2);
-            }
-        }
-        else if (f == "--short-skin") {
-            char* end = nullptr;
-            o.short_skin = std::strtod(v, &end);
-            if (!end || *end || !(o.short_skin >= 0)) {
-                std::fprintf(stderr, "vdwdrop-bench: --short-skin needs a number >= 0, got '%s'\n", v);
-                std::exit(2);
-            }
-        }
+        else if (f == "--aspect-ratio") o.aspect_ratio = parse_double("--aspect-ratio", v, 0, true);
+        else if (f == "--skin") o.skin = parse_double("--skin", v, 0, false);
+        else if (f == "--short-skin") o.short_skin = parse_double("--short-skin", v, 0, false);
         else if (f == "--cohesive-every") o.cohesive_every = int(parse_long("--cohesive-every", v, 1));
         else if (f == "--sample-every") o.sample_every = parse_long("--sample-every", v, 1);
         else if (f == "--frame-every") o.frame_every = parse_long("--frame-every", v, 1);

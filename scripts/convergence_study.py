@@ -5,9 +5,11 @@ time); and at N = 10000 with the same physics (h, H, a, b, k, T0 and drop area; 
 particle mass 1 -> 0.25, the settled threshold on kinetic energy per particle scaled with the mass).
 With --study mts, the same comparison for multiple time stepping of the cohesive force
 (model.cohesive_every = 5, 10, 20, each from the reference's equilibrium drop), with two round-off
-controls (the exact scheme at Verlet skins 0.3 and 0.5).
+controls (the exact scheme at Verlet skins 0.3 and 0.5). With --study dt, time steps of 0.01 and 0.02
+(Shepard filter and samples every 0.1 time units, as in the reference), alone and with the cohesive
+force every 0.05 time units.
 
-    .venv/bin/python scripts/convergence_study.py OUTDIR [--study convergence|mts] [--threads N]
+    .venv/bin/python scripts/convergence_study.py OUTDIR [--study convergence|mts|dt] [--threads N]
                                                   [--reference RUN.h5] [--t-fit T] [--no-run]
 
 Runs that are complete in OUTDIR are reused; --reference reuses a finished dt = 0.005 run (for example
@@ -38,20 +40,29 @@ MTS_CASES.update({f"cohesive_every{k}": ([f"model.cohesive_every={k}"], True) fo
 # Round-off controls: the exact scheme with other long-list skins, which change the lanes of its
 # vectorised cohesive sums and so the results at round-off: the spread a perturbation of 1e-16 grows to.
 MTS_CASES.update({f"skin{s}": ([f"model.skin={s}"], True) for s in (0.3, 0.5)})
+# Larger time steps, the Shepard filter and the samples every 0.1 time units as in the reference,
+# alone and with multiple time stepping of the cohesive force every 0.05 time units.
+DT_CASES = {"reference": ([], False)}
+for dt, every in ((0.01, 10), (0.02, 5)):
+    base = [f"model.dt={dt}", f"model.shepard_every={every}", f"experiment.sample_every={every}"]
+    DT_CASES[f"dt{dt}"] = (base, True)
+DT_CASES["dt0.01_cohesive5"] = (DT_CASES["dt0.01"][0] + ["model.cohesive_every=5"], True)
+DT_CASES["dt0.02_cohesive3"] = (DT_CASES["dt0.02"][0] + ["model.cohesive_every=3"], True)
+STUDIES = {"convergence": CASES, "mts": MTS_CASES, "dt": DT_CASES}
 COMMON = ["experiment.frame_every=5", "output.plots=false"]
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("outdir")
-    ap.add_argument("--study", choices=("convergence", "mts"), default="convergence")
+    ap.add_argument("--study", choices=tuple(STUDIES), default="convergence")
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--reference", help="a finished dt = 0.005, N = 2500 run file to reuse")
     ap.add_argument("--t-fit", type=float, help="fit every case over 0 <= t <= T (default: the shortest run)")
     ap.add_argument("--no-run", action="store_true", help="only compare the runs in OUTDIR, finished or not")
     args = ap.parse_args()
     files = {}
-    cases = CASES if args.study == "convergence" else MTS_CASES
+    cases = STUDIES[args.study]
     for name, (sets, same_drop) in cases.items():
         if name == "reference" and args.reference:
             files[name] = args.reference

@@ -228,3 +228,4 @@ def test_short_list_skin_does_not_change_results(drop_factory):
             assert np.array_equal(a, b)
     with pytest.raises(ValueError, match="short_skin"):
         vdwdrop.Integrator(drop_factory(4), short_skin=0.5)  # more than skin
+    assert vdwdrop.Integrator(drop_factory(4), skin=0.1).parameters["short_skin"] == 0.1  # unset: min(0.2, skin)

@@ -51,7 +51,7 @@ py::dict parameters_dict(const Parameters& p)
     d["scheme"] = p.scheme;
     d["heat_regulariser"] = p.heat_regulariser;
     d["cohesive_every"] = p.cohesive_every;
-    d["short_skin"] = p.short_skin;
+    d["short_skin"] = p.short_list_skin();
     return d;
 }
 } // namespace
@@ -102,8 +102,8 @@ heat_regulariser : ε in the heat-conduction denominator r² + ε h² (0.01)
 kgc_none, kgc_full : KGC blend by the smaller eigenvalue λ of A_i: none for λ <= kgc_none, full
     for λ >= kgc_full, linear between (0.5, 0.75)
 skin : skin of the long (2H) Verlet list (0.4); speed only
-short_skin : skin of the short (2h) Verlet list, in [0, skin] (0.2); speed only, results do not
-    depend on it
+short_skin : None or the skin of the short (2h) Verlet list, in [0, skin] (None: min(0.2, skin));
+    speed only, results do not depend on it
 cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force is summed every
     this many steps and extrapolated linearly in between (leapfrog only; validated in
     docs/validation.md)
@@ -111,7 +111,7 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
         .def(py::init([](Drop& drop, Real dt, const std::string& kernel, Real h, Real H, Real alpha, Real beta,
                          Real k, Real xi, Real kappa, Real eta, Real zeta, bool kgc, int shepard_every,
                          std::optional<Real> thermostat, Real damping, const std::string& scheme,
-                         Real heat_regulariser, Real kgc_none, Real kgc_full, Real skin, int cohesive_every, Real short_skin) {
+                         Real heat_regulariser, Real kgc_none, Real kgc_full, Real skin, int cohesive_every, std::optional<Real> short_skin) {
                  Parameters p;
                  p.dt = dt;
                  p.kernel = kernel;
@@ -142,7 +142,7 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
              "alpha"_a = 2.0, "beta"_a = 0.5, "k"_a = 1.0, "xi"_a = 2.0, "kappa"_a = 5.0, "eta"_a = 1.0,
              "zeta"_a = 0.1, "kgc"_a = true, "shepard_every"_a = 20, "thermostat"_a = py::none(),
              "damping"_a = 0.0, "scheme"_a = "leapfrog", "heat_regulariser"_a = 0.01, "kgc_none"_a = 0.5, "kgc_full"_a = 0.75, "skin"_a = 0.4,
-             "cohesive_every"_a = 1, "short_skin"_a = 0.2,
+             "cohesive_every"_a = 1, "short_skin"_a = py::none(),
              py::keep_alive<1, 2>())
         .def("run", &Integrator::run, "steps"_a, py::call_guard<py::gil_scoped_release>(), R"pbdoc(
 Advance ``steps`` steps (releases the GIL). On a numerical failure raises NumericalError naming

@@ -183,7 +183,7 @@ void Integrator::update_verlet_list()
     // The short list holds every pair closer than 2h until some particle has moved more than
     // short_skin/2 from where it was built (and the long list, still valid, holds every pair
     // closer than 2h + short_skin <= 2H at those positions).
-    const Real limit = 0.25 * m_p.short_skin * m_p.short_skin;
+    const Real limit = 0.25 * m_p.short_list_skin() * m_p.short_list_skin();
     for (Index i = 0; i < x.rows(); ++i) {
         if ((x.row(i) - m_nb_x.row(i)).squaredNorm() > limit) {
             build_short_list(x);
@@ -253,7 +253,7 @@ void Integrator::build_short_list(const RowMatrixX2& positions)
     // evaluated once per entry (flags), so that counting and filling cannot disagree.
     const Real* x = positions.data();
     const Index n = m_drop.size();
-    const Real rs = 2 * m_p.h + m_p.short_skin, rs2 = rs * rs;
+    const Real rs = 2 * m_p.h + m_p.short_list_skin(), rs2 = rs * rs;
     m_nb_keep.resize(m_vl_j.size());
     m_nb_start.assign(static_cast<std::size_t>(n) + 1, 0);
 #pragma omp parallel for schedule(static)

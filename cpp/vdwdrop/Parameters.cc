@@ -58,9 +58,9 @@ void Parameters::validate() const
                                     + "' is not allowed; it must be 'leapfrog' or 'predictor_corrector'");
     positive("heat_regulariser", heat_regulariser);
     non_negative("skin", skin);
-    if (!(short_skin >= 0) || !(short_skin <= skin)) {
+    if (short_skin && (!(*short_skin >= 0) || !(*short_skin <= skin))) {
         std::ostringstream msg;
-        msg << "parameter 'short_skin' = " << short_skin << " is not allowed; it must lie in [0, skin = " << skin << "]";
+        msg << "parameter 'short_skin' = " << *short_skin << " is not allowed; it must lie in [0, skin = " << skin << "]";
         throw std::invalid_argument(msg.str());
     }
     if (cohesive_every < 1) reject("cohesive_every", cohesive_every, "an integer >= 1 (1 = every step)");

@@ -4,6 +4,8 @@
 
 #include "vdwdrop/Types.h"
 
+#include <algorithm>
+#include <optional>
 #include <string>
 
 namespace vdwdrop {
@@ -35,13 +37,16 @@ struct Parameters {
     Real heat_regulariser = 0.01;      //!< eps in r^2 + eps h^2 of the heat-conduction denominator
     Real skin = 0.4;                   //!< skin of the long (2H) Verlet list; speed only
     //! Skin of the short (2h) Verlet list, rebuilt from the long one; speed only, <= skin.
-    Real short_skin = 0.2;
+    //! Unset: min(0.2, skin).
+    std::optional<Real> short_skin;
     //! Multiple time stepping: the cohesive force is summed every `cohesive_every` steps and
     //! extrapolated linearly in between (1 = every step, the exact scheme; leapfrog only).
     int cohesive_every = 1;
 
     //! Heat capacity per unit mass c = xi k / 2, so that eps = c T.
     Real heat_capacity() const noexcept { return 0.5 * xi * k; }
+    //! The short list's skin in use.
+    Real short_list_skin() const noexcept { return short_skin ? *short_skin : std::min(Real(0.2), skin); }
 
     //! Throws std::invalid_argument naming the parameter, its value and what is allowed.
     void validate() const;
