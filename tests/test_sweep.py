@@ -1,6 +1,11 @@
 """Sweeps in local processes and on a Dask LocalCluster (loopback), with a failing run."""
 
 import csv
+import os
+import signal
+import subprocess
+import sys
+import time
 
 import h5py
 import numpy as np
@@ -95,3 +100,48 @@ def test_paper_claims_are_judged_from_the_table():
     assert verdicts["larger Re gives a longer period"] == "does not hold"
     assert verdicts["larger lambda0 gives a longer period (eta = 1.0)"] == "holds"
     assert _claims({})[0][2] == "not measurable"
+
+
+def _children(pid):
+    kids = []
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                with open(f"/proc/{d}/stat") as f:
+                    if int(f.read().rsplit(")", 1)[1].split()[1]) == pid:
+                        kids.append(int(d))
+            except (OSError, IndexError, ValueError):
+                pass
+    return kids
+
+
+def _alive(pid):
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc"), reason="needs /proc to find the worker processes")
+def test_sigterm_to_a_sweep_stops_its_workers(tmp_path):
+    p = tmp_path / "long.toml"
+    p.write_text(SWEEP.split("[[runs]]")[0].replace("experiment.t_end=40", "experiment.t_end=100000")
+                 .replace("{cache}", str(tmp_path / "cache")))
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "vdwdrop", "sweep", str(p), "-o", str(out), "--workers", "2", "-q"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    t0 = time.time()
+    while len(list(out.glob("*/run.h5"))) < 2:  # both workers inside their runs
+        assert proc.poll() is None, proc.communicate()
+        assert time.time() - t0 < 120, "the runs did not start"
+        time.sleep(0.2)
+    workers = _children(proc.pid)
+    assert len(workers) >= 2
+    proc.send_signal(signal.SIGTERM)
+    proc.communicate(timeout=60)
+    assert proc.returncode == 128 + signal.SIGTERM
+    t0 = time.time()
+    while any(_alive(w) for w in workers) and time.time() - t0 < 30:
+        time.sleep(0.2)
+    assert not any(_alive(w) for w in workers), "worker processes outlived the sweep"

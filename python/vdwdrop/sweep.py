@@ -22,13 +22,16 @@ not run again.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import datetime
 import itertools
 import math
 import os
 import re
+import signal
 import sys
+import threading
 import time
 import traceback
 
@@ -175,6 +178,32 @@ def _write_table(rows, keys, outdir, name):
     return csv_path, h5_path
 
 
+@contextlib.contextmanager
+def _workers_stop_with_the_sweep(pool):
+    """While the block runs, SIGTERM to the sweep also stops the pool's worker processes (which would
+    otherwise go on as orphans) and exits with 128 + 15. Their run files stay readable (every frame
+    is flushed as it is written); a rerun of the sweep redoes the runs that did not complete."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def stop(signum, frame):
+        for proc in list((getattr(pool, "_processes", None) or {}).values()):
+            proc.terminate()
+        for proc in list((getattr(pool, "_processes", None) or {}).values()):
+            proc.join(timeout=30)
+        # Not SystemExit: the pool's manager thread, whose workers are gone, would hold the exit.
+        sys.stderr.write(f"vdwdrop sweep: stopped by signal {signum}; rerun the sweep to redo the unfinished runs\n")
+        sys.stderr.flush()
+        os._exit(128 + signum)
+
+    previous = signal.signal(signal.SIGTERM, stop)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def run_sweep(path, outdir, *, workers=None, scheduler=None, progress=True, log=print) -> dict:
     """Run every run of the sweep file; returns {rows, csv, h5}."""
     spec = load_sweep(path)
@@ -206,13 +235,18 @@ def run_sweep(path, outdir, *, workers=None, scheduler=None, progress=True, log=
             for i, r in enumerate(runs):
                 done(i, run_one(spec["base"], r, outdir, threads))
         else:
-            from concurrent.futures import ProcessPoolExecutor, as_completed as done_in_order
+            from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
             import multiprocessing
 
             ctx = multiprocessing.get_context("spawn")
             with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-                futures = {pool.submit(run_one, spec["base"], r, outdir, threads): i for i, r in enumerate(runs)}
-                for fut in done_in_order(futures):
-                    done(futures[fut], fut.result())
+                with _workers_stop_with_the_sweep(pool):
+                    futures = {pool.submit(run_one, spec["base"], r, outdir, threads): i for i, r in enumerate(runs)}
+                    pending = set(futures)
+                    while pending:
+                        # Wake every second: a signal handler only runs when the main thread does.
+                        finished, pending = wait(pending, timeout=1.0, return_when=FIRST_COMPLETED)
+                        for fut in finished:
+                            done(futures[fut], fut.result())
     csv_path, h5_path = _write_table(rows, keys, outdir, spec["name"])
     return {"rows": rows, "csv": csv_path, "h5": h5_path}
