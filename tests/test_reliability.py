@@ -11,7 +11,7 @@ import time
 import h5py
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import vdwdrop
@@ -179,6 +179,7 @@ def test_full_disk_ends_the_run_with_a_clear_message_and_a_valid_checkpoint(tmp_
     st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**6, 10**6), st.booleans(),
               st.text(max_size=8), st.lists(st.floats(-5, 500), max_size=3)),
     max_size=4))
+@example({"model.alpha": 50000001.0})  # found by hypothesis: the Maxwell construction's spinodal search failed
 def test_random_configs_are_valid_or_a_config_error(entries):
     raw = {}
     for key, value in entries.items():

@@ -64,8 +64,11 @@ def coexistence(T, alpha=2.0, beta=0.5, k=1.0):
     rmax = 1.0 / beta
     grid = np.linspace(rmax * 1e-9, rmax * (1 - 1e-12), 400001)
     unstable = grid[dp(grid) < 0]
-    lo = optimize.brentq(dp, grid[0], unstable.min() + 1e-15)
-    hi = optimize.brentq(dp, unstable.max(), rmax * (1 - 1e-12))
+    try:
+        lo = optimize.brentq(dp, grid[0], unstable.min() + 1e-15)
+        hi = optimize.brentq(dp, unstable.max(), rmax * (1 - 1e-12))
+    except ValueError as err:  # the gas spinodal below the grid (T far below T_c)
+        raise RuntimeError(f"Maxwell construction failed at T = {T} (no gas spinodal above {grid[0]:.3g}): {err}") from None
     p_top = p(lo)
 
     mu_top = mu(lo)
