@@ -21,8 +21,7 @@ def main():
     ap.add_argument("--every", type=int, default=10)
     ap.add_argument("--dt", type=float, default=0.005)
     args = ap.parse_args()
-    loaded = load_initial_drop(args.run)
-    drop = loaded[0] if isinstance(loaded, tuple) else loaded
+    drop, _ = load_initial_drop(args.run)
     cold = vdwdrop.Drop(drop.positions, temperature=0.0, density=drop.density)
     a = vdwdrop.Integrator(cold, eta=0.0, zeta=0.0, kappa=0.0, kgc=False, shepard_every=0).derivatives()[0]
     mag = np.linalg.norm(a, axis=1)

@@ -84,6 +84,19 @@ def test_energy_drift_and_trajectory_close_to_the_exact_scheme(drop_factory):
     assert runs[10][1] == pytest.approx(runs[1][1], rel=5e-3)
 
 
+def test_linear_momentum_conserved(drop_factory):
+    # Each sample is a sum of antisymmetric pair forces, so any linear combination of two samples
+    # (the extrapolation) still has sum_i m_i a_i = 0.
+    d = drop_factory(20, jitter=0.05, seed=3)
+    rng = np.random.default_rng(4)
+    d.velocities = rng.normal(0, 0.05, size=(400, 2))
+    d.velocities -= d.velocities.mean(axis=0)
+    integ = vdwdrop.Integrator(d, cohesive_every=10)
+    p0 = integ.momentum()
+    integ.run(505)
+    assert np.abs(integ.momentum() - p0).max() < 1e-11
+
+
 def test_bitwise_identical_for_one_and_two_threads(drop_factory):
     results = []
     for n in (1, 2):

@@ -45,6 +45,15 @@ std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t bytes)
     return h;
 }
 
+// Has some particle moved more than skin/2 from its reference position?
+bool moved_beyond_half(const RowMatrixX2& x, const RowMatrixX2& reference, Real skin)
+{
+    const Real limit = 0.25 * skin * skin;
+    for (Index i = 0; i < x.rows(); ++i)
+        if ((x.row(i) - reference.row(i)).squaredNorm() > limit) return true;
+    return false;
+}
+
 struct Clock {
     double start = omp_get_wtime();
     double lap()
@@ -183,24 +192,14 @@ void Integrator::update_verlet_list()
     // The short list holds every pair closer than 2h until some particle has moved more than
     // short_skin/2 from where it was built (and the long list, still valid, holds every pair
     // closer than 2h + short_skin <= 2H at those positions).
-    const Real limit = 0.25 * m_p.short_list_skin() * m_p.short_list_skin();
-    for (Index i = 0; i < x.rows(); ++i) {
-        if ((x.row(i) - m_nb_x.row(i)).squaredNorm() > limit) {
-            build_short_list(x);
-            return;
-        }
-    }
+    if (moved_beyond_half(x, m_nb_x, m_p.short_list_skin())) build_short_list(x);
 }
 
 bool Integrator::lists_cover(const RowMatrixX2& x) const
 {
     // Until some particle has moved more than skin/2 from where the lists were built, every pair
     // closer than 2H (2h) is in the long (short) list.
-    if (!m_vl_valid) return false;
-    const Real limit = 0.25 * m_p.skin * m_p.skin;
-    for (Index i = 0; i < x.rows(); ++i)
-        if ((x.row(i) - m_vl_x.row(i)).squaredNorm() > limit) return false;
-    return true;
+    return m_vl_valid && !moved_beyond_half(x, m_vl_x, m_p.skin);
 }
 
 RowMatrixX2 Integrator::verlet_reference() const { return m_vl_valid ? m_vl_x : RowMatrixX2(0, 2); }
@@ -598,6 +597,25 @@ void Integrator::set_cohesive_history(const CohesiveHistory& history)
     if (m_coh.previous_step < 0) m_coh.previous.resize(0, 2);
 }
 
+void Integrator::schedule_cohesive(bool sampled, Index at_step)
+{
+    if (sampled) {
+        // m_acoh is the exact sum at at_step: it becomes the last sample.
+        if (m_coh.last_step >= 0 && m_coh.last_step < at_step) {
+            m_coh.previous_step = m_coh.last_step;
+            std::swap(m_coh.previous, m_coh.last);
+        }
+        m_coh.last_step = at_step;
+        m_coh.last = m_acoh;
+    } else if (m_coh.previous_step >= 0) {
+        // a(s) = a(s1) + (s - s1) (a(s1) - a(s0)) / (s1 - s0)
+        const Real c = Real(at_step - m_coh.last_step) / Real(m_coh.last_step - m_coh.previous_step);
+        m_acoh = m_coh.last + c * (m_coh.last - m_coh.previous);
+    } else {
+        m_acoh = m_coh.last;
+    }
+}
+
 void Integrator::evaluate(bool shepard, Index at_step, bool weights)
 {
     Clock clock;
@@ -608,22 +626,7 @@ void Integrator::evaluate(bool shepard, Index at_step, bool weights)
     // Without a Shepard filter in between, the density rows are fused into the pair pass.
     if (!shepard) check_state("in the derivative evaluation");
     pair_pass({sample, weights || shepard, !shepard});
-    if (every > 1) {
-        if (sample) {
-            if (m_coh.last_step >= 0 && m_coh.last_step < at_step) {
-                m_coh.previous_step = m_coh.last_step;
-                std::swap(m_coh.previous, m_coh.last);
-            }
-            m_coh.last_step = at_step;
-            m_coh.last = m_acoh;
-        } else if (m_coh.previous_step >= 0) {
-            // a(s) = a(s1) + (s - s1) (a(s1) - a(s0)) / (s1 - s0)
-            const Real c = Real(at_step - m_coh.last_step) / Real(m_coh.last_step - m_coh.previous_step);
-            m_acoh = m_coh.last + c * (m_coh.last - m_coh.previous);
-        } else {
-            m_acoh = m_coh.last;
-        }
-    }
+    if (every > 1) schedule_cohesive(sample, at_step);
     m_times.pairs += clock.lap();
     if (shepard) {
         shepard_filter();

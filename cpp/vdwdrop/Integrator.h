@@ -164,6 +164,9 @@ private:
     void evaluate(bool shepard, Index at_step, bool weights);
     //! Start a new trajectory: the next evaluation samples the cohesive force exactly.
     void reset_cohesive_history() noexcept;
+    //! Multiple time stepping: record the exact m_acoh of a sampled step, or set m_acoh to the
+    //! extrapolation from the last two samples.
+    void schedule_cohesive(bool sampled, Index at_step);
     //! Calls f(i, j, x_ij, F_ij) for every ordered pair of the current lists with a nonzero force
     //! (F_ij: force on i from j, short-range and cohesive parts summed), serially.
     template <class F> void for_each_pair_force(F&& f);

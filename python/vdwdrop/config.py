@@ -74,7 +74,7 @@ OPTIONS: list[Option] = [
     Option("model.dt", float, 0.005, "time", "Time step.", "> 0, below the stability limits", _pos),
     Option("model.force_dt", bool, False, "-", "Run even when dt exceeds the stability limits of physics.md section 6 at the liquid density of drop.temperature (otherwise refused)."),
     Option("model.heat_regulariser", float, 0.01, "-", "eps in the heat-conduction denominator r^2 + eps h^2.", "> 0", _pos),
-    Option("model.skin", float, 0.4, "length", "Verlet-list skin (speed only).", ">= 0", _nonneg),
+    Option("model.skin", float, 0.4, "length", "Skin of the long Verlet list, for speed (it changes results at round-off only; the short list's is min(0.2, skin)).", ">= 0", _nonneg),
     Option("model.cohesive_every", int, 1, "steps", "Multiple time stepping: sum the cohesive force every this many steps, extrapolated linearly between (1 = every step, the exact scheme; leapfrog only; validated in docs/validation.md).", ">= 1", lambda v: v >= 1),
     # drop: the initial lattice
     Option("drop.nx", int, 50, "particles", "Lattice columns.", ">= 2", lambda v: v >= 2),

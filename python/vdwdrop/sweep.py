@@ -188,14 +188,13 @@ def _workers_stop_with_the_sweep(pool):
         return
 
     def stop(signum, frame):
-        for proc in list((getattr(pool, "_processes", None) or {}).values()):
+        workers = list((getattr(pool, "_processes", None) or {}).values())
+        for proc in workers:
             proc.terminate()
-        for proc in list((getattr(pool, "_processes", None) or {}).values()):
+        for proc in workers:
             proc.join(timeout=30)
-        # Not SystemExit: the pool's manager thread, whose workers are gone, would hold the exit.
         sys.stderr.write(f"vdwdrop sweep: stopped by signal {signum}; rerun the sweep to redo the unfinished runs\n")
-        sys.stderr.flush()
-        os._exit(128 + signum)
+        raise SystemExit(128 + signum)
 
     previous = signal.signal(signal.SIGTERM, stop)
     try:
