@@ -45,6 +45,18 @@ std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t bytes)
     return h;
 }
 
+// a b + c, rounded once where the target has a fused multiply-add: the SIMD-lane loops spell out
+// the contractions GCC makes in the equivalent scalar code (the first product of a b + c d fused),
+// so that they round as the row-by-row loops did.
+inline Real mul_add(Real a, Real b, Real c) noexcept
+{
+#ifdef FP_FAST_FMA
+    return std::fma(a, b, c);
+#else
+    return a * b + c;
+#endif
+}
+
 // Has some particle moved more than skin/2 from its reference position?
 bool moved_beyond_half(const RowMatrixX2& x, const RowMatrixX2& reference, Real skin)
 {
@@ -91,8 +103,8 @@ Integrator::Integrator(Drop& drop, Parameters params)
         const Real w0 = m_kernel.w(0);
         for (Index i = 0; i < n; ++i) {
             Real s = m[i] * w0;
-            for (Index p = m_nb_start[static_cast<std::size_t>(i)]; p < m_nb_start[static_cast<std::size_t>(i) + 1]; ++p)
-                s += m[m_nb_j[static_cast<std::size_t>(p)]] * m_nb_w[static_cast<std::size_t>(p)];
+            for (std::size_t q = short_first(i), e = q + kLanes * m_nb_len[static_cast<std::size_t>(i)]; q < e; q += kLanes)
+                s += m[m_nb_j[q]] * m_nb_w[q];
             drop.density()[i] = s;
         }
     }
@@ -254,7 +266,7 @@ void Integrator::build_short_list(const RowMatrixX2& positions)
     const Index n = m_drop.size();
     const Real rs = 2 * m_p.h + m_p.short_list_skin(), rs2 = rs * rs;
     m_nb_keep.resize(m_vl_j.size());
-    m_nb_start.assign(static_cast<std::size_t>(n) + 1, 0);
+    m_nb_len.assign(static_cast<std::size_t>(n), 0);
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Real xi = x[2 * i], yi = x[2 * i + 1];
@@ -266,16 +278,34 @@ void Integrator::build_short_list(const RowMatrixX2& positions)
             m_nb_keep[static_cast<std::size_t>(p)] = keep;
             c += keep;
         }
-        m_nb_start[static_cast<std::size_t>(i) + 1] = c;
+        m_nb_len[static_cast<std::size_t>(i)] = c;
     }
-    for (Index i = 0; i < n; ++i) m_nb_start[static_cast<std::size_t>(i) + 1] += m_nb_start[static_cast<std::size_t>(i)];
-    const std::size_t total = static_cast<std::size_t>(m_nb_start.back());
+    const Index chunks = (n + kLanes - 1) / kLanes;
+    m_nb_chunk.assign(static_cast<std::size_t>(chunks) + 1, 0);
+    for (Index c = 0; c < chunks; ++c) {
+        const auto first = m_nb_len.begin() + c * kLanes;
+        const Index longest = *std::max_element(first, first + std::min(kLanes, n - c * kLanes));
+        m_nb_chunk[static_cast<std::size_t>(c) + 1] = m_nb_chunk[static_cast<std::size_t>(c)] + longest * kLanes;
+    }
+    const std::size_t total = static_cast<std::size_t>(m_nb_chunk.back());
     m_nb_j.resize(total);
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-        std::size_t q = static_cast<std::size_t>(m_nb_start[static_cast<std::size_t>(i)]);
-        for (Index p = m_vl_start[static_cast<std::size_t>(i)]; p < m_vl_start[static_cast<std::size_t>(i) + 1]; ++p)
-            if (m_nb_keep[static_cast<std::size_t>(p)]) m_nb_j[q++] = m_vl_j[static_cast<std::size_t>(p)];
+    for (Index c = 0; c < chunks; ++c) {
+        // Padding first (j = i, or 0 in the lanes past the last particle), then the rows.
+        const std::size_t base = static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(c)]);
+        const std::size_t end = static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(c) + 1]);
+        for (std::size_t q = base; q < end; ++q) {
+            const Index i = c * kLanes + static_cast<Index>((q - base) % kLanes);
+            m_nb_j[q] = static_cast<std::int32_t>(i < n ? i : 0);
+        }
+        for (Index i = c * kLanes; i < std::min(n, (c + 1) * kLanes); ++i) {
+            std::size_t q = short_first(i);
+            for (Index p = m_vl_start[static_cast<std::size_t>(i)]; p < m_vl_start[static_cast<std::size_t>(i) + 1]; ++p)
+                if (m_nb_keep[static_cast<std::size_t>(p)]) {
+                    m_nb_j[q] = m_vl_j[static_cast<std::size_t>(p)];
+                    q += kLanes;
+                }
+        }
     }
     m_nb_dx.resize(total);
     m_nb_dy.resize(total);
@@ -318,87 +348,107 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
     const bool uniform_mass = std::all_of(m, m + n, [m0](Real v) { return v == m0; });
     const bool cohesive = mode.cohesive;
     if (mode.density) compute_volumes();
+    const Index chunks = short_chunks();
     Index short_pairs = 0, long_pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : short_pairs, long_pairs)
-    for (Index i = 0; i < n; ++i) {
-        const Real xi = x[2 * i], yi = x[2 * i + 1];
-        const Index sb = m_nb_start[static_cast<std::size_t>(i)], se = m_nb_start[static_cast<std::size_t>(i) + 1];
+    for (Index c = 0; c < chunks; ++c) {
+        const Index i0 = c * kLanes, i1 = std::min(n, i0 + kLanes);
+        const std::size_t base = static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(c)]);
+        const Index slots = (m_nb_chunk[static_cast<std::size_t>(c) + 1] - m_nb_chunk[static_cast<std::size_t>(c)]) / kLanes;
+        // Lanes past the last particle read particle 0 (their slots hold j = 0, length 0).
+        Real xi[kLanes], yi[kLanes];
+        Index len[kLanes];
+        for (Index k = 0; k < kLanes; ++k) {
+            const Index i = i0 + k < n ? i0 + k : 0;
+            xi[k] = x[2 * i];
+            yi[k] = x[2 * i + 1];
+            len[k] = i0 + k < n ? m_nb_len[static_cast<std::size_t>(i)] : 0;
+        }
         Index ns = 0;
         // Two written-out loops (with and without W_ij) on purpose, as for the cohesive loops.
-        if (mode.weights) {
+        // Each slot's data are a function of the pair alone, so their order does not matter.
+        for (Index s = 0; s < slots; ++s) {
+            const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
+            if (mode.weights) {
 #pragma omp simd reduction(+ : ns)
-            for (Index p = sb; p < se; ++p) {
-                const std::int32_t j = nb_j[p];
-                const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
-                const Real r2 = dx * dx + dy * dy;
-                const Real r = std::sqrt(r2);
-                // grad_i W_ij = (x_ij / r) dW/dr; coincident particles exert no gradient.
-                const Real inv_r = r > 0 ? 1 / r : Real(0);
-                const Real R = r * ihs;
-                const Real f = gs * Shape::df(R) * inv_r;
-                nb_dx[p] = dx;
-                nb_dy[p] = dy;
-                nb_w[p] = ws * Shape::f(R);
-                nb_gx[p] = f * dx;
-                nb_gy[p] = f * dy;
-                ns += r2 < rs2;
-            }
-        } else {
+                for (Index k = 0; k < kLanes; ++k) {
+                    const std::size_t p = row + static_cast<std::size_t>(k);
+                    const std::int32_t j = nb_j[p];
+                    const Real dx = xi[k] - x[2 * j], dy = yi[k] - x[2 * j + 1];
+                    const Real r2 = dx * dx + dy * dy;
+                    const Real r = std::sqrt(r2);
+                    // grad_i W_ij = (x_ij / r) dW/dr; coincident particles exert no gradient.
+                    const Real inv_r = r > 0 ? 1 / r : Real(0);
+                    const Real R = r * ihs;
+                    const Real f = gs * Shape::df(R) * inv_r;
+                    nb_dx[p] = dx;
+                    nb_dy[p] = dy;
+                    nb_w[p] = ws * Shape::f(R);
+                    nb_gx[p] = f * dx;
+                    nb_gy[p] = f * dy;
+                    ns += (s < len[k]) & (r2 < rs2);
+                }
+            } else {
 #pragma omp simd reduction(+ : ns)
-            for (Index p = sb; p < se; ++p) {
-                const std::int32_t j = nb_j[p];
-                const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
-                const Real r2 = dx * dx + dy * dy;
-                const Real r = std::sqrt(r2);
-                const Real inv_r = r > 0 ? 1 / r : Real(0);
-                const Real R = r * ihs;
-                const Real f = gs * Shape::df(R) * inv_r;
-                nb_dx[p] = dx;
-                nb_dy[p] = dy;
-                nb_gx[p] = f * dx;
-                nb_gy[p] = f * dy;
-                ns += r2 < rs2;
+                for (Index k = 0; k < kLanes; ++k) {
+                    const std::size_t p = row + static_cast<std::size_t>(k);
+                    const std::int32_t j = nb_j[p];
+                    const Real dx = xi[k] - x[2 * j], dy = yi[k] - x[2 * j + 1];
+                    const Real r2 = dx * dx + dy * dy;
+                    const Real r = std::sqrt(r2);
+                    const Real inv_r = r > 0 ? 1 / r : Real(0);
+                    const Real R = r * ihs;
+                    const Real f = gs * Shape::df(R) * inv_r;
+                    nb_dx[p] = dx;
+                    nb_dy[p] = dy;
+                    nb_gx[p] = f * dx;
+                    nb_gy[p] = f * dy;
+                    ns += (s < len[k]) & (r2 < rs2);
+                }
             }
         }
-        // The row's pair data are in L1 now: its density terms cost no second sweep from memory.
-        if (mode.density) density_row(i);
+        // The chunk's pair data are in L1 now: its density terms cost no second sweep from memory.
+        if (mode.density) density_rows(c);
         short_pairs += ns;
         if (!cohesive) continue;
-        const Index lb = m_vl_start[static_cast<std::size_t>(i)], le = m_vl_start[static_cast<std::size_t>(i) + 1];
-        Real ax = 0, ay = 0;
-        Index nl = 0;
-        if (uniform_mass) {
-            // The same sums with m_j = m_0 out of the gather (bitwise equal, as m_j == m_0). Two
-            // written-out loops on purpose: a shared generic lambda compiled to other roundings.
+        for (Index i = i0; i < i1; ++i) {
+            const Real xs = x[2 * i], ys = x[2 * i + 1];
+            const Index lb = m_vl_start[static_cast<std::size_t>(i)], le = m_vl_start[static_cast<std::size_t>(i) + 1];
+            Real ax = 0, ay = 0;
+            Index nl = 0;
+            if (uniform_mass) {
+                // The same sums with m_j = m_0 out of the gather (bitwise equal, as m_j == m_0). Two
+                // written-out loops on purpose: a shared generic lambda compiled to other roundings.
 #pragma omp simd reduction(+ : ax, ay, nl)
-            for (Index p = lb; p < le; ++p) {
-                const std::int32_t j = vl_j[p];
-                const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
-                const Real r2 = dx * dx + dy * dy;
-                const Real r = std::sqrt(r2);
-                const Real inv_r = r > 0 ? 1 / r : Real(0);
-                const Real fl = m0 * Shape::df(r * ihl) * inv_r;
-                ax += fl * dx;
-                ay += fl * dy;
-                nl += r2 < rl2;
-            }
-        } else {
+                for (Index p = lb; p < le; ++p) {
+                    const std::int32_t j = vl_j[p];
+                    const Real dx = xs - x[2 * j], dy = ys - x[2 * j + 1];
+                    const Real r2 = dx * dx + dy * dy;
+                    const Real r = std::sqrt(r2);
+                    const Real inv_r = r > 0 ? 1 / r : Real(0);
+                    const Real fl = m0 * Shape::df(r * ihl) * inv_r;
+                    ax += fl * dx;
+                    ay += fl * dy;
+                    nl += r2 < rl2;
+                }
+            } else {
 #pragma omp simd reduction(+ : ax, ay, nl)
-            for (Index p = lb; p < le; ++p) {
-                const std::int32_t j = vl_j[p];
-                const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
-                const Real r2 = dx * dx + dy * dy;
-                const Real r = std::sqrt(r2);
-                const Real inv_r = r > 0 ? 1 / r : Real(0);
-                const Real fl = m[j] * Shape::df(r * ihl) * inv_r;
-                ax += fl * dx;
-                ay += fl * dy;
-                nl += r2 < rl2;
+                for (Index p = lb; p < le; ++p) {
+                    const std::int32_t j = vl_j[p];
+                    const Real dx = xs - x[2 * j], dy = ys - x[2 * j + 1];
+                    const Real r2 = dx * dx + dy * dy;
+                    const Real r = std::sqrt(r2);
+                    const Real inv_r = r > 0 ? 1 / r : Real(0);
+                    const Real fl = m[j] * Shape::df(r * ihl) * inv_r;
+                    ax += fl * dx;
+                    ay += fl * dy;
+                    nl += r2 < rl2;
+                }
             }
+            m_acoh(i, 0) = gl * ax;
+            m_acoh(i, 1) = gl * ay;
+            long_pairs += nl;
         }
-        m_acoh(i, 0) = gl * ax;
-        m_acoh(i, 1) = gl * ay;
-        long_pairs += nl;
     }
     m_short_pairs = short_pairs;
     if (cohesive) m_long_pairs = long_pairs;
@@ -426,10 +476,10 @@ template <KernelType K> Real Integrator::bare_sweep_impl() const
     for (Index i = 0; i < n; ++i) {
         const Real xi = x[2 * i], yi = x[2 * i + 1];
         Real s = 0;
-        const Index sb = m_nb_start[static_cast<std::size_t>(i)], se = m_nb_start[static_cast<std::size_t>(i) + 1];
+        const std::size_t sb = short_first(i), se = sb + kLanes * m_nb_len[static_cast<std::size_t>(i)];
 #pragma omp simd reduction(+ : s)
-        for (Index p = sb; p < se; ++p) {
-            const std::int32_t j = m_nb_j[static_cast<std::size_t>(p)];
+        for (std::size_t p = sb; p < se; p += kLanes) {
+            const std::int32_t j = m_nb_j[p];
             const Real dx = xi - x[2 * j], dy = yi - x[2 * j + 1];
             s += Shape::df(std::sqrt(dx * dx + dy * dy) * ihs);
         }
@@ -456,9 +506,9 @@ void Integrator::shepard_filter()
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         Real num = m[i] * w0, den = m[i] / rho_old[i] * w0;
-        for (Index p = m_nb_start[static_cast<std::size_t>(i)]; p < m_nb_start[static_cast<std::size_t>(i) + 1]; ++p) {
-            const Index j = m_nb_j[static_cast<std::size_t>(p)];
-            const Real w = m_nb_w[static_cast<std::size_t>(p)];
+        for (std::size_t q = short_first(i), e = q + kLanes * m_nb_len[static_cast<std::size_t>(i)]; q < e; q += kLanes) {
+            const Index j = m_nb_j[q];
+            const Real w = m_nb_w[q];
             num += m[j] * w;
             den += m[j] / rho_old[j] * w;
         }
@@ -478,42 +528,66 @@ void Integrator::compute_volumes()
 void Integrator::density_pass()
 {
     compute_volumes();
-    const Index n = m_drop.size();
+    const Index chunks = short_chunks();
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) density_row(i);
+    for (Index c = 0; c < chunks; ++c) density_rows(c);
 }
 
-inline void Integrator::density_row(Index i)
+inline void Integrator::density_rows(Index c)
 {
-    const RowMatrixX2& u = m_drop.velocities();
+    const Real* u = m_drop.velocities().data();
+    const Real* V = m_V.data();
+    const std::int32_t* nb_j = m_nb_j.data();
+    const Real *nb_dx = m_nb_dx.data(), *nb_dy = m_nb_dy.data();
+    const Real *nb_gx = m_nb_gx.data(), *nb_gy = m_nb_gy.data();
+    const Index n = m_drop.size();
+    const Index i0 = c * kLanes;
+    const std::size_t base = static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(c)]);
+    const Index slots = (m_nb_chunk[static_cast<std::size_t>(c) + 1] - m_nb_chunk[static_cast<std::size_t>(c)]) / kLanes;
+    // A_i = sum_j V_j grad_i W_ij (x) x_ji;  B_i = sum_j V_j u_ji (x) grad_i W_ij: one row per
+    // lane, each summed in its own slot order (padding slots add exact zeros).
+    Real uix[kLanes], uiy[kLanes];
+    for (Index k = 0; k < kLanes; ++k) {
+        const Index i = i0 + k < n ? i0 + k : 0;
+        uix[k] = u[2 * i];
+        uiy[k] = u[2 * i + 1];
+    }
+    Real a00[kLanes] = {}, a01[kLanes] = {}, a10[kLanes] = {}, a11[kLanes] = {};
+    Real b00[kLanes] = {}, b01[kLanes] = {}, b10[kLanes] = {}, b11[kLanes] = {};
+    for (Index s = 0; s < slots; ++s) {
+        const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
+#pragma omp simd
+        for (Index k = 0; k < kLanes; ++k) {
+            const std::size_t q = row + static_cast<std::size_t>(k);
+            const std::int32_t j = nb_j[q];
+            const Real Vj = V[j];
+            const Real gx = nb_gx[q], gy = nb_gy[q];
+            const Real xjx = -nb_dx[q], xjy = -nb_dy[q];
+            a00[k] = mul_add(Vj * gx, xjx, a00[k]);
+            a01[k] = mul_add(Vj * gx, xjy, a01[k]);
+            a10[k] = mul_add(Vj * gy, xjx, a10[k]);
+            a11[k] = mul_add(Vj * gy, xjy, a11[k]);
+            const Real ujx = u[2 * j] - uix[k], ujy = u[2 * j + 1] - uiy[k];
+            b00[k] = mul_add(Vj * ujx, gx, b00[k]);
+            b01[k] = mul_add(Vj * ujx, gy, b01[k]);
+            b10[k] = mul_add(Vj * ujy, gx, b10[k]);
+            b11[k] = mul_add(Vj * ujy, gy, b11[k]);
+        }
+    }
+    for (Index k = 0; k < kLanes && i0 + k < n; ++k) {
+        Mat2 A, B;
+        A << a00[k], a01[k], a10[k], a11[k];
+        B << b00[k], b01[k], b10[k], b11[k];
+        finish_density_row(i0 + k, A, B);
+    }
+}
+
+void Integrator::finish_density_row(Index i, const Mat2& A, const Mat2& B)
+{
     const VectorX& rho = m_drop.density();
     const VectorX& T = m_drop.temperature();
-    const Real* V = m_V.data();
     const Real k = m_p.k, b = m_p.beta, eta = m_p.eta;
     const Real bulk = m_p.zeta - eta; // zeta - (2/d) eta with d = 2
-    // A_i = sum_j V_j grad_i W_ij (x) x_ji;  B_i = sum_j V_j u_ji (x) grad_i W_ij.
-    Real a00 = 0, a01 = 0, a10 = 0, a11 = 0;
-    Real b00 = 0, b01 = 0, b10 = 0, b11 = 0;
-    const Real uix = u(i, 0), uiy = u(i, 1);
-    for (Index p = m_nb_start[static_cast<std::size_t>(i)]; p < m_nb_start[static_cast<std::size_t>(i) + 1]; ++p) {
-        const std::size_t q = static_cast<std::size_t>(p);
-        const Index j = m_nb_j[q];
-        const Real Vj = V[j];
-        const Real gx = m_nb_gx[q], gy = m_nb_gy[q];
-        const Real xjx = -m_nb_dx[q], xjy = -m_nb_dy[q];
-        a00 += Vj * gx * xjx;
-        a01 += Vj * gx * xjy;
-        a10 += Vj * gy * xjx;
-        a11 += Vj * gy * xjy;
-        const Real ujx = u(j, 0) - uix, ujy = u(j, 1) - uiy;
-        b00 += Vj * ujx * gx;
-        b01 += Vj * ujx * gy;
-        b10 += Vj * ujy * gx;
-        b11 += Vj * ujy * gy;
-    }
-    Mat2 A, B;
-    A << a00, a01, a10, a11;
-    B << b00, b01, b10, b11;
     const Mat2 L = m_p.kgc ? correction_from(A, m_p.kgc_none, m_p.kgc_full) : Mat2::Identity();
     // Corrected velocity gradient (grad u)_i = B_i L_i^T (drho/dt comes in the force pass,
     // with the symmetric G_ij of the momentum equation).
@@ -532,53 +606,91 @@ inline void Integrator::density_row(Index i)
 
 void Integrator::force_pass()
 {
+    const Index chunks = short_chunks();
+#pragma omp parallel for schedule(static)
+    for (Index c = 0; c < chunks; ++c) {
+        if (m_p.kgc)
+            force_rows<true>(c);
+        else
+            force_rows<false>(c);
+    }
+}
+
+template <bool Kgc> inline void Integrator::force_rows(Index c)
+{
     const Index n = m_drop.size();
-    const RowMatrixX2& u = m_drop.velocities();
-    const VectorX& rho = m_drop.density();
-    const VectorX& T = m_drop.temperature();
-    const VectorX& m = m_drop.mass();
+    const Real* u = m_drop.velocities().data();
+    const Real* rho = m_drop.density().data();
+    const Real* T = m_drop.temperature().data();
+    const Real* m = m_drop.mass().data();
+    // L_j and P_j as four doubles each, column-major (Eigen's Matrix2d layout).
+    const Real* Lp = m_L.front().data();
+    const Real* Pp = m_P.front().data();
+    const std::int32_t* nb_j = m_nb_j.data();
+    const Real *nb_dx = m_nb_dx.data(), *nb_dy = m_nb_dy.data();
+    const Real *nb_gx = m_nb_gx.data(), *nb_gy = m_nb_gy.data();
     const Real kappa2 = 2 * m_p.kappa;
     const Real reg = m_p.heat_regulariser * m_p.h * m_p.h;
     const Real inv_c = 1.0 / m_p.heat_capacity();
-    const bool kgc = m_p.kgc;
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-        Real ax = 0, ay = 0, de = 0, drho = 0;
-        const Mat2& Li = m_L[static_cast<std::size_t>(i)];
-        const Mat2& Pi = m_P[static_cast<std::size_t>(i)];
-        const Real uix = u(i, 0), uiy = u(i, 1);
-        for (Index p = m_nb_start[static_cast<std::size_t>(i)]; p < m_nb_start[static_cast<std::size_t>(i) + 1]; ++p) {
-            const std::size_t q = static_cast<std::size_t>(p);
-            const Index j = m_nb_j[q];
-            const std::size_t js = static_cast<std::size_t>(j);
-            const Real gx = m_nb_gx[q], gy = m_nb_gy[q];
+    const Index i0 = c * kLanes;
+    const std::size_t base = static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(c)]);
+    const Index slots = (m_nb_chunk[static_cast<std::size_t>(c) + 1] - m_nb_chunk[static_cast<std::size_t>(c)]) / kLanes;
+    // One row per lane, each summed in its own slot order (padding slots add exact zeros: their
+    // x_ij, grad W and u_ij are zero, and the heat term's denominator is positive).
+    Real li[4][kLanes], pi[4][kLanes], uix[kLanes], uiy[kLanes], Ti[kLanes], rhoi[kLanes];
+    for (Index k = 0; k < kLanes; ++k) {
+        const Index i = i0 + k < n ? i0 + k : 0;
+        for (Index e = 0; e < 4; ++e) {
+            li[e][k] = Lp[4 * i + e];
+            pi[e][k] = Pp[4 * i + e];
+        }
+        uix[k] = u[2 * i];
+        uiy[k] = u[2 * i + 1];
+        Ti[k] = T[i];
+        rhoi[k] = rho[i];
+    }
+    Real ax[kLanes] = {}, ay[kLanes] = {}, de[kLanes] = {}, drho[kLanes] = {};
+    for (Index s = 0; s < slots; ++s) {
+        const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
+#pragma omp simd
+        for (Index k = 0; k < kLanes; ++k) {
+            const std::size_t q = row + static_cast<std::size_t>(k);
+            const std::int32_t j = nb_j[q];
+            const Real gx = nb_gx[q], gy = nb_gy[q];
             // G_ij = (L_i + L_j)/2 grad_i W_ij keeps the pair force antisymmetric.
             Real Gx = gx, Gy = gy;
-            if (kgc) {
-                const Mat2 Lm = 0.5 * (Li + m_L[js]);
-                Gx = Lm(0, 0) * gx + Lm(0, 1) * gy;
-                Gy = Lm(1, 0) * gx + Lm(1, 1) * gy;
+            if constexpr (Kgc) {
+                const Real l00 = 0.5 * (li[0][k] + Lp[4 * j]), l10 = 0.5 * (li[1][k] + Lp[4 * j + 1]);
+                const Real l01 = 0.5 * (li[2][k] + Lp[4 * j + 2]), l11 = 0.5 * (li[3][k] + Lp[4 * j + 3]);
+                Gx = mul_add(l00, gx, l01 * gy);
+                Gy = mul_add(l10, gx, l11 * gy);
             }
-            const Mat2 Pij = Pi + m_P[js];
-            const Real PGx = Pij(0, 0) * Gx + Pij(0, 1) * Gy;
-            const Real PGy = Pij(1, 0) * Gx + Pij(1, 1) * Gy;
+            const Real p00 = pi[0][k] + Pp[4 * j], p10 = pi[1][k] + Pp[4 * j + 1];
+            const Real p01 = pi[2][k] + Pp[4 * j + 2], p11 = pi[3][k] + Pp[4 * j + 3];
+            const Real PGx = mul_add(p00, Gx, p01 * Gy);
+            const Real PGy = mul_add(p10, Gx, p11 * Gy);
+            const Real mj = m[j];
+            const Real uxij = uix[k] - u[2 * j], uyij = uiy[k] - u[2 * j + 1];
             // du_i/dt = sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) . G_ij
-            ax += m[j] * PGx;
-            ay += m[j] * PGy;
+            ax[k] = mul_add(mj, PGx, ax[k]);
+            ay[k] = mul_add(mj, PGy, ay[k]);
             // drho_i/dt = sum_j m_j u_ij . G_ij
-            drho += m[j] * ((uix - u(j, 0)) * Gx + (uiy - u(j, 1)) * Gy);
+            drho[k] = mul_add(mj, mul_add(uxij, Gx, uyij * Gy), drho[k]);
             // deps_i/dt (work) = -1/2 sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) : (u_ij (x) G_ij)
-            de -= 0.5 * m[j] * ((uix - u(j, 0)) * PGx + (uiy - u(j, 1)) * PGy);
+            const Real work = mul_add(-(0.5 * mj), mul_add(uxij, PGx, uyij * PGy), de[k]);
             // deps_i/dt (heat) = kappa sum_j 2 m_j (x_j - x_i).grad_i W_ij (T_j - T_i)
             //                    / (rho_i rho_j (r^2 + 0.01 h^2))
-            const Real dx = m_nb_dx[q], dy = m_nb_dy[q];
-            const Real r2 = dx * dx + dy * dy;
-            de += kappa2 * m[j] * (-(dx * gx + dy * gy)) * (T[j] - T[i]) / (rho[i] * rho[j] * (r2 + reg));
+            const Real dx = nb_dx[q], dy = nb_dy[q];
+            const Real r2 = mul_add(dx, dx, dy * dy);
+            de[k] = work + kappa2 * mj * (-mul_add(dx, gx, dy * gy)) * (T[j] - Ti[k]) / (rhoi[k] * rho[j] * (r2 + reg));
         }
-        m_d.acceleration(i, 0) = ax + m_acoh(i, 0);
-        m_d.acceleration(i, 1) = ay + m_acoh(i, 1);
-        m_d.temperature_rate[i] = de * inv_c;
-        m_d.density_rate[i] = drho;
+    }
+    for (Index k = 0; k < kLanes && i0 + k < n; ++k) {
+        const Index i = i0 + k;
+        m_d.acceleration(i, 0) = ax[k] + m_acoh(i, 0);
+        m_d.acceleration(i, 1) = ay[k] + m_acoh(i, 1);
+        m_d.temperature_rate[i] = de[k] * inv_c;
+        m_d.density_rate[i] = drho[k];
     }
 }
 
@@ -820,8 +932,7 @@ template <class F> void Integrator::for_each_pair_force(F&& f)
         }
         // Short-range part, merged into the long list's slots by j.
         std::size_t q = 0;
-        for (Index p = m_nb_start[is]; p < m_nb_start[is + 1]; ++p) {
-            const std::size_t ps = static_cast<std::size_t>(p);
+        for (std::size_t ps = short_first(i), pe = ps + kLanes * m_nb_len[is]; ps < pe; ps += kLanes) {
             const Index j = m_nb_j[ps];
             while (js[q] != j) ++q;
             Real Gx = m_nb_gx[ps], Gy = m_nb_gy[ps];

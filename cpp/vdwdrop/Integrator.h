@@ -189,9 +189,14 @@ private:
     void density_pass();
     //! V_j = m_j / rho_j, once per particle for the density rows.
     void compute_volumes();
-    //! A_i, L_i, (grad u)_i, S_i and P_i of particle i from its pair data (physics.md section 4).
-    void density_row(Index i);
+    //! A_i, L_i, (grad u)_i, S_i and P_i of the rows of short-list chunk c from their pair data
+    //! (physics.md section 4).
+    void density_rows(Index c);
+    //! L_i, (grad u)_i and P_i of row i from its sums A_i and B_i.
+    void finish_density_row(Index i, const Mat2& A, const Mat2& B);
     void force_pass();
+    //! The force-pass sums of the rows of short-list chunk c.
+    template <bool Kgc> void force_rows(Index c);
     void step_leapfrog();
     void step_predictor_corrector();
     void apply_controls();
@@ -207,9 +212,18 @@ private:
     Real m_inv_b;
 
     CellList m_cells;
-    // Verlet lists (CSR, sorted by j): long r < 2H + skin, short r < 2h + short_skin, and the
-    // positions each was built at.
-    std::vector<Index> m_vl_start, m_nb_start;
+    // Verlet lists (sorted by j): long r < 2H + skin (CSR), short r < 2h + short_skin, and the
+    // positions each was built at. The short list is sliced ELLPACK: rows in chunks of kLanes,
+    // slot s of row i at m_nb_chunk[i / kLanes] + s kLanes + i % kLanes, a chunk as long as its
+    // longest row (padding slots hold j = i and are masked out of every sum). The passes over it
+    // sum kLanes rows at once in SIMD lanes, each row's terms in its own slot order.
+    static constexpr Index kLanes = 8;
+    std::size_t short_first(Index i) const noexcept
+    {
+        return static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(i / kLanes)] + i % kLanes);
+    }
+    Index short_chunks() const noexcept { return static_cast<Index>(m_nb_chunk.size()) - 1; }
+    std::vector<Index> m_vl_start, m_nb_chunk, m_nb_len;
     std::vector<std::int32_t> m_vl_j, m_nb_j;
     RowMatrixX2 m_vl_x, m_nb_x;
     std::vector<unsigned char> m_nb_keep; //!< scratch of the short-list build

@@ -1,0 +1,105 @@
+"""The integrator's pair sums against a direct NumPy evaluation of physics.md sections 3-5.
+
+The C++ passes sum several rows at once in SIMD lanes over a padded neighbour layout; this oracle
+sums each particle's neighbours one by one from a brute-force search, so a lane mixing rows, a
+padding slot adding something, or a lost neighbour shows up here.
+"""
+
+import numpy as np
+import pytest
+
+import vdwdrop
+
+
+def _drop(nx, ny, seed, uniform_mass):
+    rng = np.random.default_rng(seed)
+    d = vdwdrop.Drop.lattice(nx, ny)
+    n = d.size if hasattr(d, "size") else len(d.positions)
+    x = d.positions + rng.uniform(-0.08, 0.08, size=(n, 2))
+    u = rng.normal(0, 0.05, size=(n, 2))
+    T = 0.2 + 0.02 * rng.uniform(-1, 1, n)
+    m = np.ones(n) if uniform_mass else 1 + 0.1 * rng.uniform(-1, 1, n)
+    rho = 1.8 + 0.05 * rng.uniform(-1, 1, n)
+    return vdwdrop.Drop(x, velocities=u, temperature=T, mass=m, density=rho)
+
+
+def _gradients(kernel, x):
+    """x_ij, r_ij and grad_i W_ij = x_ij / r dW/dr for every ordered pair (zero for i == j)."""
+    xij = x[:, None, :] - x[None, :, :]
+    r = np.sqrt((xij**2).sum(-1))
+    dw = kernel.dwdr(r.ravel()).reshape(r.shape)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        f = np.where(r > 0, dw / r, 0.0)
+    return xij, r, f[..., None] * xij
+
+
+def _correction(A, none, full):
+    """L_i = w A_i^-1 + (1 - w) I, w from the smaller eigenvalue of A_i's symmetric part."""
+    sym = 0.5 * (A + np.swapaxes(A, 1, 2))
+    lam = np.linalg.eigvalsh(sym)[:, 0]
+    w = np.clip((lam - none) / (full - none), 0, 1)
+    L = np.empty_like(A)
+    for i, wi in enumerate(w):
+        L[i] = np.eye(2) if wi == 0 else wi * np.linalg.inv(A[i]) + (1 - wi) * np.eye(2)
+    return L
+
+
+def reference(d, p, kernel, cohesive_kernel):
+    x, u, T, m, rho = d.positions, d.velocities, d.temperature, d.mass, d.density
+    xij, r, g = _gradients(kernel, x)
+    V = m / rho
+    xji = -xij
+    # A_i = sum_j V_j grad_i W_ij (x) x_ji;  B_i = sum_j V_j u_ji (x) grad_i W_ij
+    A = np.einsum("j,ija,ijb->iab", V, g, xji)
+    uji = u[None, :, :] - u[:, None, :]
+    B = np.einsum("j,ija,ijb->iab", V, uji, g)
+    L = _correction(A, p["kgc_none"], p["kgc_full"]) if p["kgc"] else np.tile(np.eye(2), (len(x), 1, 1))
+    J = B @ np.swapaxes(L, 1, 2)
+    pr = rho * p["k"] * T / (1 - p["beta"] * rho)
+    S = p["eta"] * (J + np.swapaxes(J, 1, 2))
+    iso = (p["zeta"] - p["eta"]) * np.trace(J, axis1=1, axis2=2) - pr
+    S = S + iso[:, None, None] * np.eye(2)
+    P = S / (rho**2)[:, None, None]
+    # G_ij = (L_i + L_j)/2 grad_i W_ij
+    Lm = 0.5 * (L[:, None] + L[None, :])
+    G = np.einsum("ijab,ijb->ija", Lm, g)
+    PG = np.einsum("ijab,ijb->ija", P[:, None] + P[None, :], G)
+    acc = np.einsum("j,ija->ia", m, PG)
+    uij = -uji
+    drho = np.einsum("j,ija,ija->i", m, uij, G)
+    work = -0.5 * np.einsum("j,ija,ija->i", m, uij, PG)
+    reg = p["heat_regulariser"] * p["h"] ** 2
+    heat = 2 * p["kappa"] * np.einsum(
+        "j,ij,ij->i", m, -(xij * g).sum(-1), (T[None, :] - T[:, None]) / (rho[:, None] * rho[None, :] * (r**2 + reg))
+    )
+    # cohesive du_i/dt = 2 a sum_j m_j grad_i W^H_ij
+    _, _, gh = _gradients(cohesive_kernel, x)
+    acc = acc + 2 * p["alpha"] * np.einsum("j,ija->ia", m, gh)
+    dT = (work + heat) / (0.5 * p["xi"] * p["k"])
+    return acc, drho, dT, J, L
+
+
+@pytest.mark.parametrize(
+    "nx, ny, kw, uniform_mass",
+    [
+        (13, 11, {}, True),  # 143 particles: the last lane chunk is partial
+        (9, 7, {"kgc": False}, False),
+        (10, 10, {"kernel": "cubic"}, False),
+        (8, 9, {"kernel": "wendland_c2", "eta": 0.1, "zeta": 0.3}, True),
+    ],
+)
+@pytest.mark.parametrize("threads", [1, 2])
+def test_pair_sums_equal_direct_evaluation(nx, ny, kw, uniform_mass, threads):
+    vdwdrop.set_num_threads(threads)
+    d = _drop(nx, ny, seed=nx * ny, uniform_mass=uniform_mass)
+    integ = vdwdrop.Integrator(d, **kw)
+    acc, drho, dT = integ.derivatives()
+    ref_acc, ref_drho, ref_dT, ref_J, ref_L = reference(d, integ.parameters, integ.kernel, integ.cohesive_kernel)
+    # Both sides sum the same terms in other orders: agreement to round-off of the largest term.
+    assert np.allclose(integ.correction_matrices(), ref_L, rtol=0, atol=1e-12)
+    assert np.allclose(integ.velocity_gradient(), ref_J, rtol=0, atol=1e-12 * np.abs(ref_J).max())
+    assert np.allclose(acc, ref_acc, rtol=0, atol=1e-11 * np.abs(ref_acc).max())
+    assert np.allclose(drho, ref_drho, rtol=0, atol=1e-11 * np.abs(ref_drho).max())
+    assert np.allclose(dT, ref_dT, rtol=0, atol=1e-11 * np.abs(ref_dT).max())
+    # The sums are not trivially zero: the drop has an edge, a flow and a temperature field.
+    assert np.abs(ref_drho).max() > 1e-3 and np.abs(ref_dT).max() > 1e-3
