@@ -1,0 +1,168 @@
+//! \file IntegratorRows.cc
+//! The passes that sum the rows of the short list in SIMD lanes (sliced-ELLPACK layout, see
+//! Integrator.h): kLanes rows at once, each row's terms in its own slot order, so the sums round
+//! exactly as a row-by-row loop over the same slots. A file of its own so that it can be compiled
+//! with hardware gathers (CMakeLists.txt) without changing the code GCC makes for the other loops.
+#include "vdwdrop/Integrator.h"
+
+#include <cmath>
+
+namespace vdwdrop {
+
+namespace {
+// a b + c, rounded once where the target has a fused multiply-add: the lane loops spell out the
+// contractions GCC makes in the equivalent row-by-row code (the first product of a b + c d fused),
+// so that they round as the row-by-row loops did.
+inline Real mul_add(Real a, Real b, Real c) noexcept
+{
+#ifdef FP_FAST_FMA
+    return std::fma(a, b, c);
+#else
+    return a * b + c;
+#endif
+}
+} // namespace
+
+void Integrator::density_rows(Index c)
+{
+    const Real* u = m_drop.velocities().data();
+    const Real* V = m_V.data();
+    const std::int32_t* nb_j = m_nb_j.data();
+    const Real *nb_dx = m_nb_dx.data(), *nb_dy = m_nb_dy.data();
+    const Real *nb_gx = m_nb_gx.data(), *nb_gy = m_nb_gy.data();
+    const Index n = m_drop.size();
+    const Index i0 = c * kLanes;
+    const std::size_t base = static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(c)]);
+    const Index slots = (m_nb_chunk[static_cast<std::size_t>(c) + 1] - m_nb_chunk[static_cast<std::size_t>(c)]) / kLanes;
+    // A_i = sum_j V_j grad_i W_ij (x) x_ji;  B_i = sum_j V_j u_ji (x) grad_i W_ij: one row per
+    // lane, each summed in its own slot order (padding slots add exact zeros).
+    Real uix[kLanes], uiy[kLanes];
+    for (Index k = 0; k < kLanes; ++k) {
+        const Index i = i0 + k < n ? i0 + k : 0;
+        uix[k] = u[2 * i];
+        uiy[k] = u[2 * i + 1];
+    }
+    Real a00[kLanes] = {}, a01[kLanes] = {}, a10[kLanes] = {}, a11[kLanes] = {};
+    Real b00[kLanes] = {}, b01[kLanes] = {}, b10[kLanes] = {}, b11[kLanes] = {};
+    for (Index s = 0; s < slots; ++s) {
+        const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
+#pragma omp simd
+        for (Index k = 0; k < kLanes; ++k) {
+            const std::size_t q = row + static_cast<std::size_t>(k);
+            const std::int32_t j = nb_j[q];
+            const Real Vj = V[j];
+            const Real gx = nb_gx[q], gy = nb_gy[q];
+            const Real xjx = -nb_dx[q], xjy = -nb_dy[q];
+            a00[k] = mul_add(Vj * gx, xjx, a00[k]);
+            a01[k] = mul_add(Vj * gx, xjy, a01[k]);
+            a10[k] = mul_add(Vj * gy, xjx, a10[k]);
+            a11[k] = mul_add(Vj * gy, xjy, a11[k]);
+            const Real ujx = u[2 * j] - uix[k], ujy = u[2 * j + 1] - uiy[k];
+            b00[k] = mul_add(Vj * ujx, gx, b00[k]);
+            b01[k] = mul_add(Vj * ujx, gy, b01[k]);
+            b10[k] = mul_add(Vj * ujy, gx, b10[k]);
+            b11[k] = mul_add(Vj * ujy, gy, b11[k]);
+        }
+    }
+    for (Index k = 0; k < kLanes && i0 + k < n; ++k) {
+        Mat2 A, B;
+        A << a00[k], a01[k], a10[k], a11[k];
+        B << b00[k], b01[k], b10[k], b11[k];
+        finish_density_row(i0 + k, A, B);
+    }
+}
+
+void Integrator::force_pass()
+{
+    const Index chunks = short_chunks();
+#pragma omp parallel for schedule(static)
+    for (Index c = 0; c < chunks; ++c) {
+        if (m_p.kgc)
+            force_rows<true>(c);
+        else
+            force_rows<false>(c);
+    }
+}
+
+template <bool Kgc> inline void Integrator::force_rows(Index c)
+{
+    const Index n = m_drop.size();
+    const Real* u = m_drop.velocities().data();
+    const Real* rho = m_drop.density().data();
+    const Real* T = m_drop.temperature().data();
+    const Real* m = m_drop.mass().data();
+    // L_j and P_j as four doubles each, column-major (Eigen's Matrix2d layout).
+    const Real* Lp = m_L.front().data();
+    const Real* Pp = m_P.front().data();
+    const std::int32_t* nb_j = m_nb_j.data();
+    const Real *nb_dx = m_nb_dx.data(), *nb_dy = m_nb_dy.data();
+    const Real *nb_gx = m_nb_gx.data(), *nb_gy = m_nb_gy.data();
+    const Real kappa2 = 2 * m_p.kappa;
+    const Real reg = m_p.heat_regulariser * m_p.h * m_p.h;
+    const Real inv_c = 1.0 / m_p.heat_capacity();
+    const Index i0 = c * kLanes;
+    const std::size_t base = static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(c)]);
+    const Index slots = (m_nb_chunk[static_cast<std::size_t>(c) + 1] - m_nb_chunk[static_cast<std::size_t>(c)]) / kLanes;
+    // One row per lane, each summed in its own slot order (padding slots add exact zeros: their
+    // x_ij, grad W and u_ij are zero, and the heat term's denominator is positive).
+    Real li[4][kLanes], pi[4][kLanes], uix[kLanes], uiy[kLanes], Ti[kLanes], rhoi[kLanes];
+    for (Index k = 0; k < kLanes; ++k) {
+        const Index i = i0 + k < n ? i0 + k : 0;
+        for (Index e = 0; e < 4; ++e) {
+            li[e][k] = Lp[4 * i + e];
+            pi[e][k] = Pp[4 * i + e];
+        }
+        uix[k] = u[2 * i];
+        uiy[k] = u[2 * i + 1];
+        Ti[k] = T[i];
+        rhoi[k] = rho[i];
+    }
+    Real ax[kLanes] = {}, ay[kLanes] = {}, de[kLanes] = {}, drho[kLanes] = {};
+    for (Index s = 0; s < slots; ++s) {
+        const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
+#pragma omp simd
+        for (Index k = 0; k < kLanes; ++k) {
+            const std::size_t q = row + static_cast<std::size_t>(k);
+            const std::int32_t j = nb_j[q];
+            const Real gx = nb_gx[q], gy = nb_gy[q];
+            // G_ij = (L_i + L_j)/2 grad_i W_ij keeps the pair force antisymmetric.
+            Real Gx = gx, Gy = gy;
+            if constexpr (Kgc) {
+                const Real l00 = 0.5 * (li[0][k] + Lp[4 * j]), l10 = 0.5 * (li[1][k] + Lp[4 * j + 1]);
+                const Real l01 = 0.5 * (li[2][k] + Lp[4 * j + 2]), l11 = 0.5 * (li[3][k] + Lp[4 * j + 3]);
+                Gx = mul_add(l00, gx, l01 * gy);
+                Gy = mul_add(l10, gx, l11 * gy);
+            }
+            const Real p00 = pi[0][k] + Pp[4 * j], p10 = pi[1][k] + Pp[4 * j + 1];
+            const Real p01 = pi[2][k] + Pp[4 * j + 2], p11 = pi[3][k] + Pp[4 * j + 3];
+            const Real PGx = mul_add(p00, Gx, p01 * Gy);
+            const Real PGy = mul_add(p10, Gx, p11 * Gy);
+            const Real mj = m[j];
+            const Real uxij = uix[k] - u[2 * j], uyij = uiy[k] - u[2 * j + 1];
+            // du_i/dt = sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) . G_ij
+            ax[k] = mul_add(mj, PGx, ax[k]);
+            ay[k] = mul_add(mj, PGy, ay[k]);
+            // drho_i/dt = sum_j m_j u_ij . G_ij
+            drho[k] = mul_add(mj, mul_add(uxij, Gx, uyij * Gy), drho[k]);
+            // deps_i/dt (work) = -1/2 sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) : (u_ij (x) G_ij)
+            const Real work = mul_add(-(0.5 * mj), mul_add(uxij, PGx, uyij * PGy), de[k]);
+            // deps_i/dt (heat) = kappa sum_j 2 m_j (x_j - x_i).grad_i W_ij (T_j - T_i)
+            //                    / (rho_i rho_j (r^2 + 0.01 h^2))
+            const Real dx = nb_dx[q], dy = nb_dy[q];
+            const Real r2 = mul_add(dx, dx, dy * dy);
+            de[k] = work + kappa2 * mj * (-mul_add(dx, gx, dy * gy)) * (T[j] - Ti[k]) / (rhoi[k] * rho[j] * (r2 + reg));
+        }
+    }
+    for (Index k = 0; k < kLanes && i0 + k < n; ++k) {
+        const Index i = i0 + k;
+        m_d.acceleration(i, 0) = ax[k] + m_acoh(i, 0);
+        m_d.acceleration(i, 1) = ay[k] + m_acoh(i, 1);
+        m_d.temperature_rate[i] = de[k] * inv_c;
+        m_d.density_rate[i] = drho[k];
+    }
+}
+
+template void Integrator::force_rows<true>(Index);
+template void Integrator::force_rows<false>(Index);
+
+} // namespace vdwdrop
