@@ -196,7 +196,7 @@ private:
     void finish_density_row(Index i, const Mat2& A, const Mat2& B);
     void force_pass();
     //! The force-pass sums of the rows of short-list chunk c.
-    template <bool Kgc> void force_rows(Index c);
+    template <bool Kgc, bool UniformMass> void force_rows(Index c);
     void step_leapfrog();
     void step_predictor_corrector();
     void apply_controls();

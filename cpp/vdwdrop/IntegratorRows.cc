@@ -5,6 +5,7 @@
 //! with hardware gathers (CMakeLists.txt) without changing the code GCC makes for the other loops.
 #include "vdwdrop/Integrator.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace vdwdrop {
@@ -75,16 +76,20 @@ void Integrator::density_rows(Index c)
 void Integrator::force_pass()
 {
     const Index chunks = short_chunks();
+    const Real* m = m_drop.mass().data();
+    const Real m0 = m[0];
+    // With every mass equal (always, in the experiment) m_j = m_0 needs no gather (bitwise equal).
+    const bool uniform_mass = std::all_of(m, m + m_drop.size(), [m0](Real v) { return v == m0; });
 #pragma omp parallel for schedule(static)
     for (Index c = 0; c < chunks; ++c) {
         if (m_p.kgc)
-            force_rows<true>(c);
+            uniform_mass ? force_rows<true, true>(c) : force_rows<true, false>(c);
         else
-            force_rows<false>(c);
+            uniform_mass ? force_rows<false, true>(c) : force_rows<false, false>(c);
     }
 }
 
-template <bool Kgc> inline void Integrator::force_rows(Index c)
+template <bool Kgc, bool UniformMass> inline void Integrator::force_rows(Index c)
 {
     const Index n = m_drop.size();
     const Real* u = m_drop.velocities().data();
@@ -137,7 +142,7 @@ template <bool Kgc> inline void Integrator::force_rows(Index c)
             const Real p01 = pi[2][k] + Pp[4 * j + 2], p11 = pi[3][k] + Pp[4 * j + 3];
             const Real PGx = mul_add(p00, Gx, p01 * Gy);
             const Real PGy = mul_add(p10, Gx, p11 * Gy);
-            const Real mj = m[j];
+            const Real mj = UniformMass ? m[0] : m[j];
             const Real uxij = uix[k] - u[2 * j], uyij = uiy[k] - u[2 * j + 1];
             // du_i/dt = sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) . G_ij
             ax[k] = mul_add(mj, PGx, ax[k]);
@@ -162,7 +167,9 @@ template <bool Kgc> inline void Integrator::force_rows(Index c)
     }
 }
 
-template void Integrator::force_rows<true>(Index);
-template void Integrator::force_rows<false>(Index);
+template void Integrator::force_rows<true, true>(Index);
+template void Integrator::force_rows<true, false>(Index);
+template void Integrator::force_rows<false, true>(Index);
+template void Integrator::force_rows<false, false>(Index);
 
 } // namespace vdwdrop
