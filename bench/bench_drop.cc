@@ -274,6 +274,28 @@ int main(int argc, char** argv)
         const double t_bare_short = bare(ks);
         const double t_bare_long = bare(kl);
 
+        // Divider floor: r = sqrt(r^2) and 1/r for every pair within 2H and every pair within 2h, as
+        // the scheme's gradients x_ij/r dW/dr need them. Both are correctly rounded, so an
+        // implementation with the same results pays this whatever its layout.
+        std::vector<Real> pair_r2;
+        pair_r2.reserve(static_cast<std::size_t>(short_pairs + long_pairs));
+        for (Index i = 0; i < n; ++i)
+            cells.for_each_neighbour(x, i, kl.support(), [&](Index, Real, Real, Real r2) {
+                pair_r2.push_back(r2);
+                if (r2 < ks.support() * ks.support()) pair_r2.push_back(r2);
+            });
+        const double t_divider = best_of(o.repetitions, [&] {
+            const Real* v = pair_r2.data();
+            const Index m = static_cast<Index>(pair_r2.size());
+            Real total = 0;
+#pragma omp parallel for simd schedule(static) reduction(+ : total)
+            for (Index q = 0; q < m; ++q) {
+                const Real r = std::sqrt(v[q]);
+                total += r + (r > 0 ? 1 / r : Real(0));
+            }
+            sink += total;
+        });
+
         // Full integrator steps of the standard case.
         Parameters sp;
         sp.kernel = o.kernel;
@@ -299,7 +321,7 @@ int main(int argc, char** argv)
                     "\"seconds_bare_short\": %.6g, \"seconds_bare_long\": %.6g, \"seconds_bare_verlet\": %.6g, "
                     "\"seconds_steps\": %.6g, \"seconds_per_step\": %.6g, \"particle_steps_per_second\": %.6g, "
                     "\"pairs_per_second_short\": %.6g, \"pairs_per_second_long\": %.6g, "
-                    "\"step_over_bare_floor\": %.4g, "
+                    "\"step_over_bare_floor\": %.4g, \"seconds_divider_floor\": %.6g, \"step_over_divider_floor\": %.4g, "
                     "\"phase_share\": {\"neighbours\": %.4f, \"pairs_and_cohesive\": %.4f, \"density\": %.4f, \"force\": %.4f, \"integration\": %.4f}, \"list_rebuilds\": %lld, \"short_list_rebuilds\": %lld, "
                     "\"version\": \"%s\", \"compiler\": \"%s\", \"flags\": \"%s\", \"checksum\": %.6g}\n",
                     (long long)n, get_num_threads(), o.cohesive_every, o.repetitions, (long long)o.steps, o.kernel.c_str(),
@@ -308,7 +330,7 @@ int main(int argc, char** argv)
                     t_steps, per_step, per_step > 0 ? double(n) / per_step : 0.0,
                     per_step > 0 ? double(integ.short_pairs()) / per_step : 0.0,
                     per_step > 0 ? double(integ.long_pairs()) / (per_step * o.cohesive_every) : 0.0,
-                    floor_step > 0 ? per_step / floor_step : 0.0,
+                    floor_step > 0 ? per_step / floor_step : 0.0, t_divider, t_divider > 0 ? per_step / t_divider : 0.0,
                     t_steps > 0 ? ph.neighbours / t_steps : 0.0, t_steps > 0 ? ph.pairs / t_steps : 0.0,
                     t_steps > 0 ? ph.density / t_steps : 0.0, t_steps > 0 ? ph.force / t_steps : 0.0,
                     t_steps > 0 ? ph.integration / t_steps : 0.0, (long long)integ.list_rebuilds(), (long long)integ.short_list_rebuilds(), b.version.c_str(), b.compiler.c_str(),
