@@ -215,9 +215,11 @@ private:
     // Verlet lists (sorted by j): long r < 2H + skin (CSR), short r < 2h + short_skin, and the
     // positions each was built at. The short list is sliced ELLPACK: rows in chunks of kLanes,
     // slot s of row i at m_nb_chunk[i / kLanes] + s kLanes + i % kLanes, a chunk as long as its
-    // longest row (padding slots hold j = i and are masked out of every sum). The passes over it
+    // longest row (padding slots hold j = i: x_ii = 0 and grad W = 0, so they add exact zeros to
+    // the lane sums; row-by-row loops visit only the row's m_nb_len[i] slots). The passes over it
     // sum kLanes rows at once in SIMD lanes, each row's terms in its own slot order.
     static constexpr Index kLanes = 8;
+    //! Slot 0 of short-list row i (slot s is kLanes * s further).
     std::size_t short_first(Index i) const noexcept
     {
         return static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(i / kLanes)] + i % kLanes);
