@@ -49,15 +49,9 @@ std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t bytes)
 bool moved_beyond_half(const RowMatrixX2& x, const RowMatrixX2& reference, Real skin)
 {
     const Real limit = 0.25 * skin * skin;
-    const Index n = x.rows();
-    const Real *xp = x.data(), *rp = reference.data();
-    bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved)
-    for (Index i = 0; i < n; ++i) {
-        const Real dx = xp[2 * i] - rp[2 * i], dy = xp[2 * i + 1] - rp[2 * i + 1];
-        moved = moved || dx * dx + dy * dy > limit;
-    }
-    return moved;
+    for (Index i = 0; i < x.rows(); ++i)
+        if ((x.row(i) - reference.row(i)).squaredNorm() > limit) return true;
+    return false;
 }
 
 struct Clock {
@@ -673,18 +667,7 @@ void Integrator::step_predictor_corrector()
 void Integrator::check_state(const char* where) const
 {
     const Drop& d = m_drop;
-    const Index n = d.size();
-    // A parallel test first; the serial scan below finds the first bad particle and names it.
-    const Real *x = d.positions().data(), *u = d.velocities().data();
-    const Real *rho = d.density().data(), *T = d.temperature().data();
-    const Real inv_b = m_inv_b;
-    bool bad = false;
-#pragma omp parallel for schedule(static) reduction(|| : bad)
-    for (Index i = 0; i < n; ++i)
-        bad = bad || !(std::isfinite(x[2 * i]) && std::isfinite(x[2 * i + 1]) && std::isfinite(u[2 * i]) &&
-                       std::isfinite(u[2 * i + 1]) && rho[i] > 0 && rho[i] < inv_b && T[i] >= 0 && std::isfinite(T[i]));
-    if (!bad) return;
-    for (Index i = 0; i < n; ++i) {
+    for (Index i = 0; i < d.size(); ++i) {
         const char* quantity = nullptr;
         Real value = 0;
         std::string limit;
