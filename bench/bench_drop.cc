@@ -275,8 +275,8 @@ int main(int argc, char** argv)
         const double t_bare_long = bare(kl);
 
         // Divider floor: r = sqrt(r^2) and 1/r for every pair within 2H and every pair within 2h, as
-        // the scheme's gradients x_ij/r dW/dr need them. Both are correctly rounded, so an
-        // implementation with the same results pays this whatever its layout.
+        // the scheme's gradients x_ij/r dW/dr need them for each ordered pair the lists sum over.
+        // Both are correctly rounded: another way to them changes results.
         std::vector<Real> pair_r2;
         pair_r2.reserve(static_cast<std::size_t>(short_pairs + long_pairs));
         for (Index i = 0; i < n; ++i)
