@@ -18,8 +18,8 @@
 #include <functional>
 #include <map>
 #include <numeric>
-#include <stdexcept>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 

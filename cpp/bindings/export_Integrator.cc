@@ -101,7 +101,7 @@ scheme : "leapfrog" (kick-drift-kick) or "predictor_corrector" (Heun, two evalua
 heat_regulariser : ε in the heat-conduction denominator r² + ε h² (0.01)
 kgc_none, kgc_full : KGC blend by the smaller eigenvalue λ of A_i: none for λ <= kgc_none, full
     for λ >= kgc_full, linear between (0.5, 0.75)
-skin : skin of the long (2H) Verlet list (0.4); speed only
+skin : skin of the long (2H) Verlet list (0.4); speed, and results at round-off (its cohesive sums are vectorised over the slots)
 short_skin : None or the skin of the short (2h) Verlet list, in [0, skin] (None: min(0.2, skin));
     speed only, results do not depend on it
 cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force is summed every

@@ -91,7 +91,7 @@ Integrator::Integrator(Drop& drop, Parameters params)
         const Real w0 = m_kernel.w(0);
         for (Index i = 0; i < n; ++i) {
             Real s = m[i] * w0;
-            for (std::size_t q = short_first(i), e = q + kLanes * m_nb_len[static_cast<std::size_t>(i)]; q < e; q += kLanes)
+            for (std::size_t q = short_first(i), e = short_end(i); q < e; q += kLanes)
                 s += m[m_nb_j[q]] * m_nb_w[q];
             drop.density()[i] = s;
         }
@@ -280,12 +280,9 @@ void Integrator::build_short_list(const RowMatrixX2& positions)
 #pragma omp parallel for schedule(static)
     for (Index c = 0; c < chunks; ++c) {
         // Padding first (j = i, or 0 in the lanes past the last particle), then the rows.
-        const std::size_t base = static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(c)]);
-        const std::size_t end = static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(c) + 1]);
-        for (std::size_t q = base; q < end; ++q) {
-            const Index i = c * kLanes + static_cast<Index>((q - base) % kLanes);
-            m_nb_j[q] = static_cast<std::int32_t>(i < n ? i : 0);
-        }
+        const std::size_t base = chunk_base(c), end = chunk_base(c + 1);
+        for (std::size_t q = base; q < end; ++q)
+            m_nb_j[q] = static_cast<std::int32_t>(lane_particle(c, static_cast<Index>((q - base) % kLanes)));
         for (Index i = c * kLanes; i < std::min(n, (c + 1) * kLanes); ++i) {
             std::size_t q = short_first(i);
             for (Index p = m_vl_start[static_cast<std::size_t>(i)]; p < m_vl_start[static_cast<std::size_t>(i) + 1]; ++p)
@@ -341,13 +338,12 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
 #pragma omp parallel for schedule(static) reduction(+ : short_pairs, long_pairs)
     for (Index c = 0; c < chunks; ++c) {
         const Index i0 = c * kLanes, i1 = std::min(n, i0 + kLanes);
-        const std::size_t base = static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(c)]);
-        const Index slots = (m_nb_chunk[static_cast<std::size_t>(c) + 1] - m_nb_chunk[static_cast<std::size_t>(c)]) / kLanes;
-        // Lanes past the last particle read particle 0 (their slots hold j = 0, length 0).
+        const std::size_t base = chunk_base(c);
+        const Index slots = chunk_slots(c);
         Real xi[kLanes], yi[kLanes];
         Index len[kLanes];
         for (Index k = 0; k < kLanes; ++k) {
-            const Index i = i0 + k < n ? i0 + k : 0;
+            const Index i = lane_particle(c, k);
             xi[k] = x[2 * i];
             yi[k] = x[2 * i + 1];
             len[k] = i0 + k < n ? m_nb_len[static_cast<std::size_t>(i)] : 0;
@@ -464,7 +460,7 @@ template <KernelType K> Real Integrator::bare_sweep_impl() const
     for (Index i = 0; i < n; ++i) {
         const Real xi = x[2 * i], yi = x[2 * i + 1];
         Real s = 0;
-        const std::size_t sb = short_first(i), se = sb + kLanes * m_nb_len[static_cast<std::size_t>(i)];
+        const std::size_t sb = short_first(i), se = short_end(i);
 #pragma omp simd reduction(+ : s)
         for (std::size_t p = sb; p < se; p += kLanes) {
             const std::int32_t j = m_nb_j[p];
@@ -494,7 +490,7 @@ void Integrator::shepard_filter()
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         Real num = m[i] * w0, den = m[i] / rho_old[i] * w0;
-        for (std::size_t q = short_first(i), e = q + kLanes * m_nb_len[static_cast<std::size_t>(i)]; q < e; q += kLanes) {
+        for (std::size_t q = short_first(i), e = short_end(i); q < e; q += kLanes) {
             const Index j = m_nb_j[q];
             const Real w = m_nb_w[q];
             num += m[j] * w;
@@ -781,7 +777,7 @@ template <class F> void Integrator::for_each_pair_force(F&& f)
         }
         // Short-range part, merged into the long list's slots by j.
         std::size_t q = 0;
-        for (std::size_t ps = short_first(i), pe = ps + kLanes * m_nb_len[is]; ps < pe; ps += kLanes) {
+        for (std::size_t ps = short_first(i), pe = short_end(i); ps < pe; ps += kLanes) {
             const Index j = m_nb_j[ps];
             while (js[q] != j) ++q;
             Real Gx = m_nb_gx[ps], Gy = m_nb_gy[ps];

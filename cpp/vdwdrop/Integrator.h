@@ -65,12 +65,15 @@ struct PhaseTimes {
        rebuilt from the cell list when some particle has moved more than skin/2 since its build,
        the short one (r < 2h + short_skin) from the long one when some particle has moved more
        than short_skin/2 since its build;
-    2. pair pass over the Verlet list: the short-range pair list (r < 2h, with W_ij and
-       grad_i W_ij) and the cohesive acceleration 2 a sum_j m_j grad_i W^H_ij (r < 2H);
+    2. pair pass over the Verlet lists: the short-range pair data (x_ij, grad_i W_ij, and W_ij
+       when a Shepard filter needs them) and the cohesive acceleration 2 a sum_j m_j grad_i W^H_ij
+       (r < 2H); in the same pass, chunk by chunk, the density/correction terms of 4. unless a
+       Shepard filter comes in between;
     3. Shepard filter if due (predictor-corrector; the leapfrog filters at the end of the step):
        rho_i <- sum_j m_j W_ij / sum_j V_j W_ij;
-    4. density/correction pass: A_i, L_i, (grad u)_i, drho_i/dt, stress S_i, P_i = S_i / rho_i^2;
-    5. force pass: short-range momentum, work and heat terms with G_ij = (L_i + L_j)/2 grad_i W_ij.
+    4. density/correction terms: A_i, L_i, (grad u)_i, stress S_i, P_i = S_i / rho_i^2;
+    5. force pass: short-range momentum, continuity, work and heat terms with
+       G_ij = (L_i + L_j)/2 grad_i W_ij.
     With cohesive_every = k > 1 (multiple time stepping, leapfrog only), step 2 sums the cohesive
     force only at steps that are multiples of k and at the first evaluation of a trajectory; in
     between it is extrapolated linearly in the step number from the last two such samples,
@@ -180,7 +183,7 @@ private:
     struct PairPassMode {
         bool cohesive = true; //!< the cohesive acceleration (otherwise m_acoh is left as it is)
         bool weights = true;  //!< W_ij (the Shepard filter and the summation density use them)
-        bool density = false; //!< each row's density/correction terms too (density_row)
+        bool density = false; //!< each row's density/correction terms too (density_rows)
     };
     void pair_pass(PairPassMode mode);
     template <KernelType K> void pair_pass_impl(PairPassMode mode);
@@ -219,12 +222,28 @@ private:
     // the lane sums; row-by-row loops visit only the row's m_nb_len[i] slots). The passes over it
     // sum kLanes rows at once in SIMD lanes, each row's terms in its own slot order.
     static constexpr Index kLanes = 8;
-    //! Slot 0 of short-list row i (slot s is kLanes * s further).
+    //! Slot 0 of short-list row i (slot s is kLanes * s further) and one past its last slot.
     std::size_t short_first(Index i) const noexcept
     {
         return static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(i / kLanes)] + i % kLanes);
     }
+    std::size_t short_end(Index i) const noexcept
+    {
+        return short_first(i) + static_cast<std::size_t>(kLanes * m_nb_len[static_cast<std::size_t>(i)]);
+    }
     Index short_chunks() const noexcept { return static_cast<Index>(m_nb_chunk.size()) - 1; }
+    //! Slot 0 of chunk c, and its length in slots per row (its longest row's).
+    std::size_t chunk_base(Index c) const noexcept { return static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(c)]); }
+    Index chunk_slots(Index c) const noexcept
+    {
+        return (m_nb_chunk[static_cast<std::size_t>(c) + 1] - m_nb_chunk[static_cast<std::size_t>(c)]) / kLanes;
+    }
+    //! The particle of lane k of chunk c; lanes past the last particle read particle 0 (their
+    //! slots hold j = 0 and they have no row).
+    Index lane_particle(Index c, Index k) const noexcept
+    {
+        return c * kLanes + k < m_drop.size() ? c * kLanes + k : 0;
+    }
     std::vector<Index> m_vl_start, m_nb_chunk, m_nb_len;
     std::vector<std::int32_t> m_vl_j, m_nb_j;
     RowMatrixX2 m_vl_x, m_nb_x;

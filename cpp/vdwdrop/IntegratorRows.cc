@@ -33,13 +33,13 @@ void Integrator::density_rows(Index c)
     const Real *nb_gx = m_nb_gx.data(), *nb_gy = m_nb_gy.data();
     const Index n = m_drop.size();
     const Index i0 = c * kLanes;
-    const std::size_t base = static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(c)]);
-    const Index slots = (m_nb_chunk[static_cast<std::size_t>(c) + 1] - m_nb_chunk[static_cast<std::size_t>(c)]) / kLanes;
+    const std::size_t base = chunk_base(c);
+    const Index slots = chunk_slots(c);
     // A_i = sum_j V_j grad_i W_ij (x) x_ji;  B_i = sum_j V_j u_ji (x) grad_i W_ij: one row per
     // lane, each summed in its own slot order (padding slots add exact zeros).
     Real uix[kLanes], uiy[kLanes];
     for (Index k = 0; k < kLanes; ++k) {
-        const Index i = i0 + k < n ? i0 + k : 0;
+        const Index i = lane_particle(c, k);
         uix[k] = u[2 * i];
         uiy[k] = u[2 * i + 1];
     }
@@ -106,13 +106,13 @@ template <bool Kgc, bool UniformMass> inline void Integrator::force_rows(Index c
     const Real reg = m_p.heat_regulariser * m_p.h * m_p.h;
     const Real inv_c = 1.0 / m_p.heat_capacity();
     const Index i0 = c * kLanes;
-    const std::size_t base = static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(c)]);
-    const Index slots = (m_nb_chunk[static_cast<std::size_t>(c) + 1] - m_nb_chunk[static_cast<std::size_t>(c)]) / kLanes;
+    const std::size_t base = chunk_base(c);
+    const Index slots = chunk_slots(c);
     // One row per lane, each summed in its own slot order (padding slots add exact zeros: their
     // x_ij, grad W and u_ij are zero, and the heat term's denominator is positive).
     Real li[4][kLanes], pi[4][kLanes], uix[kLanes], uiy[kLanes], Ti[kLanes], rhoi[kLanes];
     for (Index k = 0; k < kLanes; ++k) {
-        const Index i = i0 + k < n ? i0 + k : 0;
+        const Index i = lane_particle(c, k);
         for (Index e = 0; e < 4; ++e) {
             li[e][k] = Lp[4 * i + e];
             pi[e][k] = Pp[4 * i + e];

@@ -35,7 +35,7 @@ struct Parameters {
     Real damping = 0.0;                //!< velocity damping rate: u <- u exp(-damping dt) each step
     std::string scheme = "leapfrog";   //!< "leapfrog" (kick-drift-kick) or "predictor_corrector"
     Real heat_regulariser = 0.01;      //!< eps in r^2 + eps h^2 of the heat-conduction denominator
-    Real skin = 0.4;                   //!< skin of the long (2H) Verlet list; speed only
+    Real skin = 0.4;                   //!< skin of the long (2H) Verlet list: speed, and results at round-off
     //! Skin of the short (2h) Verlet list, rebuilt from the long one; speed only, <= skin.
     //! Unset: min(0.2, skin).
     std::optional<Real> short_skin;
