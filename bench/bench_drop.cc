@@ -312,6 +312,10 @@ int main(int argc, char** argv)
         const double per_step = o.steps > 0 ? t_steps / double(o.steps) : 0;
         // The floor over the integrator's own Verlet lists (what a step must at least sweep).
         const double floor_step = best_of(o.repetitions, [&] { sink += integ.bare_sweep(); });
+        // An energy sample (its cohesive density sum over the long list), and a rebuild of both
+        // Verlet lists from the cell list at the current positions (last: it replaces the lists).
+        const double t_energy = best_of(o.repetitions, [&] { sink += integ.energy().total; });
+        const double t_lists = best_of(o.repetitions, [&] { integ.set_verlet_reference(RowMatrixX2(integ.drop().positions())); });
         const BuildInfo b = build_info();
 
         std::printf("{\"particles\": %lld, \"threads\": %d, \"cohesive_every\": %d, \"repetitions\": %d, \"steps\": %lld, \"kernel\": \"%s\", "
@@ -322,6 +326,7 @@ int main(int argc, char** argv)
                     "\"seconds_steps\": %.6g, \"seconds_per_step\": %.6g, \"particle_steps_per_second\": %.6g, "
                     "\"pairs_per_second_short\": %.6g, \"pairs_per_second_long\": %.6g, "
                     "\"step_over_bare_floor\": %.4g, \"seconds_divider_floor\": %.6g, \"step_over_divider_floor\": %.4g, "
+                    "\"seconds_energy\": %.6g, \"seconds_verlet_build\": %.6g, "
                     "\"phase_share\": {\"neighbours\": %.4f, \"pairs_and_cohesive\": %.4f, \"density\": %.4f, \"force\": %.4f, \"integration\": %.4f}, \"list_rebuilds\": %lld, \"short_list_rebuilds\": %lld, "
                     "\"version\": \"%s\", \"compiler\": \"%s\", \"flags\": \"%s\", \"checksum\": %.6g}\n",
                     (long long)n, get_num_threads(), o.cohesive_every, o.repetitions, (long long)o.steps, o.kernel.c_str(),
@@ -331,6 +336,7 @@ int main(int argc, char** argv)
                     per_step > 0 ? double(integ.short_pairs()) / per_step : 0.0,
                     per_step > 0 ? double(integ.long_pairs()) / (per_step * o.cohesive_every) : 0.0,
                     floor_step > 0 ? per_step / floor_step : 0.0, t_divider, t_divider > 0 ? per_step / t_divider : 0.0,
+                    t_energy, t_lists,
                     t_steps > 0 ? ph.neighbours / t_steps : 0.0, t_steps > 0 ? ph.pairs / t_steps : 0.0,
                     t_steps > 0 ? ph.density / t_steps : 0.0, t_steps > 0 ? ph.force / t_steps : 0.0,
                     t_steps > 0 ? ph.integration / t_steps : 0.0, (long long)integ.list_rebuilds(), (long long)integ.short_list_rebuilds(), b.version.c_str(), b.compiler.c_str(),

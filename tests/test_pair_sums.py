@@ -103,3 +103,23 @@ def test_pair_sums_equal_direct_evaluation(nx, ny, kw, uniform_mass, threads):
     assert np.allclose(dT, ref_dT, rtol=0, atol=1e-11 * np.abs(ref_dT).max())
     # The sums are not trivially zero: the drop has an edge, a flow and a temperature field.
     assert np.abs(ref_drho).max() > 1e-3 and np.abs(ref_dT).max() > 1e-3
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_pair_sums_with_particles_in_random_index_order(threads):
+    # Short supports (h = H = 0.5, about ten neighbours within 2H + skin) and 900 particles in
+    # random index order: most Verlet rows span more 64-index words than they have entries, so the
+    # list build orders them by sorting; rows of the ordered drop take the bitmap path instead.
+    vdwdrop.set_num_threads(threads)
+    d = _drop(30, 30, seed=7, uniform_mass=False)
+    order = np.random.default_rng(8).permutation(len(d.positions))
+    d = vdwdrop.Drop(d.positions[order], velocities=d.velocities[order], temperature=d.temperature[order],
+                     mass=d.mass[order], density=d.density[order])
+    integ = vdwdrop.Integrator(d, h=0.5, H=0.5, kgc=False)
+    acc, drho, dT = integ.derivatives()
+    ref_acc, ref_drho, ref_dT, ref_J, _ = reference(d, integ.parameters, integ.kernel, integ.cohesive_kernel)
+    assert np.allclose(integ.velocity_gradient(), ref_J, rtol=0, atol=1e-12 * np.abs(ref_J).max())
+    assert np.allclose(acc, ref_acc, rtol=0, atol=1e-11 * np.abs(ref_acc).max())
+    assert np.allclose(drho, ref_drho, rtol=0, atol=1e-11 * np.abs(ref_drho).max())
+    assert np.allclose(dT, ref_dT, rtol=0, atol=1e-11 * np.abs(ref_dT).max())
+    assert np.abs(ref_drho).max() > 1e-3 and np.abs(ref_dT).max() > 1e-3

@@ -65,6 +65,17 @@ void CellList::build(const RowMatrixX2& x)
         m_cell_of[static_cast<std::size_t>(i)] = static_cast<Index>(cells.size()) - 1;
     }
     m_cell_start.push_back(n);
+    m_sorted_j.resize(static_cast<std::size_t>(n));
+    m_sorted_x.resize(static_cast<std::size_t>(n));
+    m_sorted_y.resize(static_cast<std::size_t>(n));
+    m_slot_of.resize(static_cast<std::size_t>(n));
+    for (Index p = 0; p < n; ++p) {
+        const Index i = m_sorted[static_cast<std::size_t>(p)];
+        m_slot_of[static_cast<std::size_t>(i)] = static_cast<std::size_t>(p);
+        m_sorted_j[static_cast<std::size_t>(p)] = static_cast<std::int32_t>(i);
+        m_sorted_x[static_cast<std::size_t>(p)] = x(i, 0);
+        m_sorted_y[static_cast<std::size_t>(p)] = x(i, 1);
+    }
 
     // Adjacency of occupied cells within m_max_rings, found by binary search in the sorted keys.
     const Index ncell = static_cast<Index>(cells.size());
@@ -84,6 +95,36 @@ void CellList::build(const RowMatrixX2& x)
         }
     }
     m_adj_start[static_cast<std::size_t>(ncell)] = static_cast<Index>(m_adj.size());
+}
+
+void CellList::append_neighbours(Index i, Real radius, std::vector<std::int32_t>& out) const
+{
+    const Index c = m_cell_of[static_cast<std::size_t>(i)];
+    const std::size_t slot = m_slot_of[static_cast<std::size_t>(i)];
+    const Real xi = m_sorted_x[slot], yi = m_sorted_y[slot];
+    const Real r2max = radius * radius;
+    const int rings = rings_for(radius);
+    const Index begin = m_adj_start[static_cast<std::size_t>(c)];
+    const Index end = m_adj_start[static_cast<std::size_t>(c) + 1];
+    for (Index a = begin; a < end; ++a) {
+        const auto& adj = m_adj[static_cast<std::size_t>(a)];
+        if (adj.second > rings) continue;
+        const std::size_t pbegin = static_cast<std::size_t>(m_cell_start[static_cast<std::size_t>(adj.first)]);
+        const std::size_t pend = static_cast<std::size_t>(m_cell_start[static_cast<std::size_t>(adj.first) + 1]);
+        std::size_t len = out.size();
+        out.resize(len + (pend - pbegin));
+        std::int32_t* o = out.data();
+        const auto ii = static_cast<std::int32_t>(i);
+        for (std::size_t p = pbegin; p < pend; ++p) {
+            // Written unconditionally, kept by advancing: the in-range test is a coin flip for a
+            // third of the candidates, too often for a branch.
+            const Real dx = xi - m_sorted_x[p], dy = yi - m_sorted_y[p];
+            const std::int32_t j = m_sorted_j[p];
+            o[len] = j;
+            len += static_cast<std::size_t>((dx * dx + dy * dy < r2max) & (j != ii));
+        }
+        out.resize(len);
+    }
 }
 
 std::vector<std::pair<Index, Index>> neighbour_pairs(const RowMatrixX2& x, Real radius)

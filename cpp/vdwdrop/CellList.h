@@ -57,6 +57,11 @@ public:
         }
     }
 
+    //! Append to `out` every j != i with |x_i - x_j|^2 < radius^2 at the positions of the last
+    //! build, in the fixed neighbour order (the j for_each_neighbour visits with those positions),
+    //! without a branch per candidate. radius must be <= max_radius.
+    void append_neighbours(Index i, Real radius, std::vector<std::int32_t>& out) const;
+
 private:
     int rings_for(Real radius) const noexcept
     {
@@ -67,6 +72,9 @@ private:
     Real m_max_radius;
     int m_max_rings;
     std::vector<Index> m_sorted;                //!< particle indices ordered by cell, then index
+    std::vector<std::int32_t> m_sorted_j;       //!< the same, as the Verlet lists store them
+    std::vector<Real> m_sorted_x, m_sorted_y;   //!< their positions at the last build, in that order
+    std::vector<std::size_t> m_slot_of;         //!< where each particle is in that order
     std::vector<Index> m_cell_start;            //!< start of each occupied cell in m_sorted (+ end)
     std::vector<Index> m_cell_of;               //!< occupied-cell index of each particle
     std::vector<Index> m_adj_start;             //!< start of each cell's adjacency in m_adj (+ end)

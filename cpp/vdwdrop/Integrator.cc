@@ -54,6 +54,31 @@ bool moved_beyond_half(const RowMatrixX2& x, const RowMatrixX2& reference, Real 
     return false;
 }
 
+// Appends the distinct indices of `row` to `out` in increasing order (the canonical order of a
+// Verlet row: sums do not depend on the cell layout). Where the row's index range spans no more
+// 64-bit words than it has entries, it marks them in `bits` (all zero, and left so) and scans the
+// words, which is cheaper than sorting; otherwise it sorts.
+void append_in_index_order(std::vector<std::int32_t>& row, std::vector<std::uint64_t>& bits, std::vector<std::int32_t>& out)
+{
+    if (row.empty()) return;
+    const auto [lo, hi] = std::minmax_element(row.begin(), row.end());
+    const std::size_t first = static_cast<std::size_t>(*lo) / 64, last = static_cast<std::size_t>(*hi) / 64;
+    if (last - first + 1 > row.size()) {
+        std::sort(row.begin(), row.end());
+        out.insert(out.end(), row.begin(), row.end());
+        return;
+    }
+    for (const std::int32_t j : row) bits[static_cast<std::size_t>(j) / 64] |= std::uint64_t(1) << (j % 64);
+    for (std::size_t w = first; w <= last; ++w) {
+        std::uint64_t word = bits[w];
+        bits[w] = 0;
+        while (word != 0) {
+            out.push_back(static_cast<std::int32_t>(64 * w + static_cast<std::size_t>(__builtin_ctzll(word))));
+            word &= word - 1;
+        }
+    }
+}
+
 struct Clock {
     double start = omp_get_wtime();
     double lap()
@@ -224,21 +249,30 @@ void Integrator::build_verlet_lists(RowMatrixX2 reference)
     const Real radius = 2 * m_p.H + m_p.skin;
     m_cells.build(x);
     m_vl_start.assign(static_cast<std::size_t>(n) + 1, 0);
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-        Index c = 0;
-        m_cells.for_each_neighbour(x, i, radius, [&](Index, Real, Real, Real) { ++c; });
-        m_vl_start[static_cast<std::size_t>(i) + 1] = c;
-    }
-    for (Index i = 0; i < n; ++i) m_vl_start[static_cast<std::size_t>(i) + 1] += m_vl_start[static_cast<std::size_t>(i)];
-    m_vl_j.resize(static_cast<std::size_t>(m_vl_start.back()));
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-        const auto first = static_cast<std::ptrdiff_t>(m_vl_start[static_cast<std::size_t>(i)]);
-        std::size_t p = static_cast<std::size_t>(first);
-        m_cells.for_each_neighbour(x, i, radius, [&](Index j, Real, Real, Real) { m_vl_j[p++] = static_cast<std::int32_t>(j); });
-        // Canonical order (increasing j): sums do not depend on the cell layout.
-        std::sort(m_vl_j.begin() + first, m_vl_j.begin() + static_cast<std::ptrdiff_t>(p));
+    m_row_buffers.resize(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+    {
+        // One cell search per row into this thread's buffer (its rows are a contiguous range of
+        // i), then one copy into place once the row offsets are known.
+        const Index t = omp_get_thread_num(), threads = omp_get_num_threads();
+        const Index begin = n * t / threads, end = n * (t + 1) / threads;
+        std::vector<std::int32_t>& buffer = m_row_buffers[static_cast<std::size_t>(t)];
+        buffer.clear();
+        std::vector<std::int32_t> row;
+        std::vector<std::uint64_t> bits(static_cast<std::size_t>((n + 63) / 64), 0);
+        for (Index i = begin; i < end; ++i) {
+            row.clear();
+            m_cells.append_neighbours(i, radius, row);
+            append_in_index_order(row, bits, buffer);
+            m_vl_start[static_cast<std::size_t>(i) + 1] = static_cast<Index>(row.size());
+        }
+#pragma omp barrier
+#pragma omp single
+        {
+            for (Index i = 0; i < n; ++i) m_vl_start[static_cast<std::size_t>(i) + 1] += m_vl_start[static_cast<std::size_t>(i)];
+            m_vl_j.resize(static_cast<std::size_t>(m_vl_start.back()));
+        }
+        std::copy(buffer.begin(), buffer.end(), m_vl_j.begin() + static_cast<std::ptrdiff_t>(m_vl_start[static_cast<std::size_t>(begin)]));
     }
     m_vl_x = std::move(reference);
     m_vl_valid = true;

@@ -248,6 +248,7 @@ private:
     std::vector<std::int32_t> m_vl_j, m_nb_j;
     RowMatrixX2 m_vl_x, m_nb_x;
     std::vector<unsigned char> m_nb_keep; //!< scratch of the short-list build
+    std::vector<std::vector<std::int32_t>> m_row_buffers; //!< per-thread scratch of the long-list build
     Index m_short_rebuilds = 0;
     bool m_vl_valid = false;
     Index m_rebuilds = 0;
