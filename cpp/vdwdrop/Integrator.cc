@@ -35,12 +35,14 @@ Mat2 correction_from(const Mat2& A, Real kgc_none, Real kgc_full)
     return w * inv + (1 - w) * Mat2::Identity();
 }
 
-std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t bytes)
+// FNV-1a over 64-bit words instead of bytes (eight times fewer multiplies): each step is a
+// bijection of h, so a change in any one word changes the hash.
+std::uint64_t fnv1a_words(std::uint64_t h, const Real* data, std::size_t count)
 {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < bytes; ++i) {
-        h ^= p[i];
-        h *= 1099511628211ULL;
+    for (std::size_t k = 0; k < count; ++k) {
+        std::uint64_t word;
+        std::memcpy(&word, data + k, sizeof word);
+        h = (h ^ word) * 1099511628211ULL;
     }
     return h;
 }
@@ -164,11 +166,11 @@ std::uint64_t Integrator::state_hash() const
 {
     std::uint64_t h = 1469598103934665603ULL;
     const Index n = m_drop.size();
-    h = fnv1a(h, m_drop.positions().data(), sizeof(Real) * static_cast<std::size_t>(2 * n));
-    h = fnv1a(h, m_drop.velocities().data(), sizeof(Real) * static_cast<std::size_t>(2 * n));
-    h = fnv1a(h, m_drop.density().data(), sizeof(Real) * static_cast<std::size_t>(n));
-    h = fnv1a(h, m_drop.temperature().data(), sizeof(Real) * static_cast<std::size_t>(n));
-    h = fnv1a(h, m_drop.mass().data(), sizeof(Real) * static_cast<std::size_t>(n));
+    h = fnv1a_words(h, m_drop.positions().data(), static_cast<std::size_t>(2 * n));
+    h = fnv1a_words(h, m_drop.velocities().data(), static_cast<std::size_t>(2 * n));
+    h = fnv1a_words(h, m_drop.density().data(), static_cast<std::size_t>(n));
+    h = fnv1a_words(h, m_drop.temperature().data(), static_cast<std::size_t>(n));
+    h = fnv1a_words(h, m_drop.mass().data(), static_cast<std::size_t>(n));
     return h;
 }
 
@@ -874,18 +876,7 @@ VectorX Integrator::cohesive_density() const
     if (lists_cover(d.positions())) {
         // The long Verlet list still holds every pair closer than 2H: no cell list needed.
         VectorX rhoH(n);
-        const Real* x = d.positions().data();
-        const Real* m = d.mass().data();
-#pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i) {
-            Real s = m[i] * w0;
-            for (Index p = m_vl_start[static_cast<std::size_t>(i)]; p < m_vl_start[static_cast<std::size_t>(i) + 1]; ++p) {
-                const Index j = m_vl_j[static_cast<std::size_t>(p)];
-                const Real dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
-                s += m[j] * m_kernel_long.w(std::sqrt(dx * dx + dy * dy));
-            }
-            rhoH[i] = s;
-        }
+        cohesive_density_lanes(rhoH.data());
         return rhoH;
     }
     CellList cells(m_kernel_long.support(), m_kernel_long.support());

@@ -198,6 +198,10 @@ private:
     //! L_i, (grad u)_i and P_i of row i from its sums A_i and B_i.
     void finish_density_row(Index i, const Mat2& A, const Mat2& B);
     void force_pass();
+    //! rho^H of every particle from the long list (valid at the current positions), summed in
+    //! SIMD lanes of kLanes rows, each row in its own order.
+    void cohesive_density_lanes(Real* rhoH) const;
+    template <KernelType K, bool UniformMass> void cohesive_density_rows(Index c, Real* rhoH) const;
     //! The force-pass sums of the rows of short-list chunk c.
     template <bool Kgc, bool UniformMass> void force_rows(Index c);
     void step_leapfrog();

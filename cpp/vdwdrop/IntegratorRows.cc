@@ -22,7 +22,88 @@ inline Real mul_add(Real a, Real b, Real c) noexcept
     return a * b + c;
 #endif
 }
+
+// f(R) of KernelShape<K> with the fused multiply-adds GCC makes of its expressions written out,
+// so that the lanes round as the scalar Kernel::w does.
+template <KernelType K> inline Real lane_shape(Real R) noexcept
+{
+    if constexpr (K == KernelType::Hyperbolic) {
+        const Real s = 2 - R;
+        const Real v = R < 1 ? mul_add(mul_add(R, R, -6), R, 6) : s * s * s;
+        return R < 2 ? v : Real(0);
+    } else if constexpr (K == KernelType::CubicSpline) {
+        const Real s = 2 - R;
+        const Real v = R < 1 ? mul_add(R * R, mul_add(0.75, R, -1.5), 1) : 0.25 * s * s * s;
+        return R < 2 ? v : Real(0);
+    } else {
+        const Real t = mul_add(-0.5, R, 1);
+        const Real t2 = t * t;
+        return R < 2 ? t2 * t2 * mul_add(2, R, 1) : Real(0);
+    }
+}
 } // namespace
+
+void Integrator::cohesive_density_lanes(Real* rhoH) const
+{
+    const Real* m = m_drop.mass().data();
+    const bool uniform_mass = std::all_of(m, m + m_drop.size(), [m0 = m[0]](Real v) { return v == m0; });
+    const Index chunks = (m_drop.size() + kLanes - 1) / kLanes;
+#pragma omp parallel for schedule(static)
+    for (Index c = 0; c < chunks; ++c) {
+        switch (m_kernel_long.type()) {
+        case KernelType::Hyperbolic:
+            uniform_mass ? cohesive_density_rows<KernelType::Hyperbolic, true>(c, rhoH)
+                         : cohesive_density_rows<KernelType::Hyperbolic, false>(c, rhoH);
+            break;
+        case KernelType::CubicSpline:
+            uniform_mass ? cohesive_density_rows<KernelType::CubicSpline, true>(c, rhoH)
+                         : cohesive_density_rows<KernelType::CubicSpline, false>(c, rhoH);
+            break;
+        case KernelType::WendlandC2:
+            uniform_mass ? cohesive_density_rows<KernelType::WendlandC2, true>(c, rhoH)
+                         : cohesive_density_rows<KernelType::WendlandC2, false>(c, rhoH);
+            break;
+        }
+    }
+}
+
+template <KernelType K, bool UniformMass> inline void Integrator::cohesive_density_rows(Index c, Real* rhoH) const
+{
+    // rho^H_i = m_i W^H(0) + sum_j m_j W^H_ij over the long list (exact zeros beyond 2H): rows
+    // kLanes at once, one per lane, each in its own (increasing j) order; a lane past its row's
+    // end reads its own particle and adds nothing.
+    const Index n = m_drop.size();
+    const Real* x = m_drop.positions().data();
+    const Real* m = m_drop.mass().data();
+    const std::int32_t* vl_j = m_vl_j.data();
+    const Real alpha = m_kernel_long.alpha(), inv_h = m_kernel_long.inv_h(), w0 = m_kernel_long.w(0);
+    Real xi[kLanes], yi[kLanes], sum[kLanes];
+    Index first[kLanes], len[kLanes], self[kLanes];
+    Index longest = 0;
+    for (Index k = 0; k < kLanes; ++k) {
+        const Index i = c * kLanes + k;
+        const bool row = i < n;
+        self[k] = row ? i : 0;
+        first[k] = row ? m_vl_start[static_cast<std::size_t>(i)] : 0;
+        len[k] = row ? m_vl_start[static_cast<std::size_t>(i) + 1] - first[k] : 0;
+        longest = std::max(longest, len[k]);
+        xi[k] = x[2 * self[k]];
+        yi[k] = x[2 * self[k] + 1];
+        sum[k] = m[self[k]] * w0;
+    }
+    for (Index s = 0; s < longest; ++s) {
+#pragma omp simd
+        for (Index k = 0; k < kLanes; ++k) {
+            const bool active = s < len[k];
+            const Index j = active ? vl_j[first[k] + s] : self[k];
+            const Real dx = xi[k] - x[2 * j], dy = yi[k] - x[2 * j + 1];
+            const Real w = alpha * lane_shape<K>(std::sqrt(mul_add(dx, dx, dy * dy)) * inv_h);
+            const Real mj = UniformMass ? m[0] : m[j];
+            sum[k] = active ? mul_add(mj, w, sum[k]) : sum[k];
+        }
+    }
+    for (Index k = 0; k < kLanes && c * kLanes + k < n; ++k) rhoH[c * kLanes + k] = sum[k];
+}
 
 void Integrator::density_rows(Index c)
 {

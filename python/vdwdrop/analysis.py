@@ -15,7 +15,7 @@ from scipy import optimize
 from . import theory
 
 __all__ = [
-    "centre_of_mass", "second_moments", "aspect_ratio_fixed", "aspect_ratio_principal",
+    "centre_of_mass", "second_moments", "aspect_ratio_fixed", "aspect_ratio_principal", "aspect_ratios",
     "equivalent_radius", "interior_mask", "roundness", "fit_oscillation", "damped_cosine",
     "surface_tension_laplace", "reynolds_number", "linear_theory", "nearest_neighbour_distances",
     "clustering_index", "laplace_fit",
@@ -39,13 +39,26 @@ def second_moments(x, m=None):
 
 def aspect_ratio_fixed(x, m=None):
     """lambda = sqrt(I_yy / I_xx): > 1 prolate along y, < 1 oblate."""
-    I = second_moments(x, m)
-    return math.sqrt(I[1, 1] / I[0, 0])
+    return _fixed(second_moments(x, m))
 
 
 def aspect_ratio_principal(x, m=None):
     """lambda = sqrt(I_max / I_min) from the eigenvalues of the inertia tensor (>= 1)."""
-    ev = np.linalg.eigvalsh(second_moments(x, m))
+    return _principal(second_moments(x, m))
+
+
+def aspect_ratios(x, m=None):
+    """(aspect_ratio_fixed, aspect_ratio_principal) from one evaluation of the second moments."""
+    I = second_moments(x, m)
+    return _fixed(I), _principal(I)
+
+
+def _fixed(I):
+    return math.sqrt(I[1, 1] / I[0, 0])
+
+
+def _principal(I):
+    ev = np.linalg.eigvalsh(I)
     return math.sqrt(ev[1] / ev[0])
 
 

@@ -218,10 +218,11 @@ def sample(integ, drop, interior_radius) -> dict:
     p = (m[:, None] * u).sum(axis=0)
     d = x - c
     inside = np.linalg.norm(d, axis=1) < interior_radius
+    fixed, principal = analysis.aspect_ratios(x, m)
     return {
         "time": integ.time, "step": integ.step_count,
-        "aspect_ratio_fixed": analysis.aspect_ratio_fixed(x, m),
-        "aspect_ratio_principal": analysis.aspect_ratio_principal(x, m),
+        "aspect_ratio_fixed": fixed,
+        "aspect_ratio_principal": principal,
         "com_x": c[0], "com_y": c[1],
         "kinetic": e["kinetic"], "thermal": e["thermal"], "cohesive": e["cohesive"], "total_energy": e["total"],
         "temperature": float((m * drop.temperature).sum() / m.sum()),
