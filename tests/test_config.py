@@ -3,6 +3,7 @@
 import pathlib
 import tomllib
 
+import numpy as np
 import pytest
 
 from vdwdrop import config
@@ -77,3 +78,37 @@ def test_equilibration_time_step_shares_the_equilibrium_drop():
     assert equilibrium_key(fine_eq) != equilibrium_key(base)
     with pytest.raises(config.ConfigError, match="equilibrate.dt"):
         config.load_config(None, ["equilibrate.dt=0.1"])
+
+
+def test_a_fast_configuration_can_equilibrate_as_the_defaults_do():
+    # dt 0.02, Shepard every 5, cohesive every 3 for the oscillation; the equilibration at the
+    # defaults' step, filter period and exact cohesive force makes the defaults' drop, bitwise,
+    # under the defaults' cache key.
+    from vdwdrop.experiment import equilibrate, equilibration_model, equilibrium_key
+
+    small = ["drop.nx=8", "drop.ny=8", "equilibrate.t_min=2", "equilibrate.t_max=4", "equilibrate.check_every=2",
+             "equilibrate.cache=false"]
+    fast = ["model.dt=0.02", "model.shepard_every=5", "model.cohesive_every=3"]
+    as_defaults = ["equilibrate.dt=0.005", "equilibrate.shepard_every=20", "equilibrate.cohesive_every=1"]
+    base = config.load_config(None, small)
+    own = config.load_config(None, small + fast)
+    shared = config.load_config(None, small + fast + as_defaults)
+    m = equilibration_model(shared)
+    assert (m["dt"], m["shepard_every"], m["cohesive_every"]) == (0.005, 20, 1)
+    assert equilibration_model(own)["shepard_every"] == 5 and equilibration_model(own)["cohesive_every"] == 3
+    assert equilibrium_key(shared) == equilibrium_key(base) != equilibrium_key(own)
+    with pytest.warns(UserWarning, match="t_max"):
+        d_base, i_base = equilibrate(base)
+    with pytest.warns(UserWarning, match="t_max"):
+        d_shared, i_shared = equilibrate(shared)
+    with pytest.warns(UserWarning, match="t_max"):
+        d_own, _ = equilibrate(own)
+    assert i_shared["steps"] == i_base["steps"] == 800
+    assert np.array_equal(d_shared.positions, d_base.positions)
+    assert np.array_equal(d_shared.density, d_base.density)
+    assert not np.array_equal(d_own.positions, d_base.positions)
+    # Shepard off for the equilibration alone is a value of its own (0), distinct from "as the model" (-1).
+    off = config.load_config(None, small + ["equilibrate.shepard_every=0"])
+    assert equilibration_model(off)["shepard_every"] == 0 and equilibrium_key(off) != equilibrium_key(base)
+    with pytest.raises(config.ConfigError, match="equilibrate.shepard_every"):
+        config.load_config(None, ["equilibrate.shepard_every=-2"])

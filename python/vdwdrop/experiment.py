@@ -29,7 +29,7 @@ from ._core import Drop, Integrator, __version__
 from .config import default_config, integrator_kwargs, validate_config
 from .io import TIMESERIES
 
-__all__ = ["Interrupted", "equilibrate", "equilibration_dt", "interior_pressures",
+__all__ = ["Interrupted", "equilibrate", "equilibration_dt", "equilibration_model", "interior_pressures",
            "with_interior_pressures", "oscillate", "OscillationResult", "cache_directory", "equilibrium_key", "sample"]
 
 
@@ -58,10 +58,20 @@ def equilibration_dt(cfg) -> float:
     return cfg["equilibrate"]["dt"] or cfg["model"]["dt"]
 
 
+def equilibration_model(cfg) -> dict:
+    """The [model] section as the equilibration runs it: equilibrate.dt, equilibrate.shepard_every
+    and equilibrate.cohesive_every in place of the model's values where they are set."""
+    eq, model = cfg["equilibrate"], cfg["model"]
+    return dict(model, dt=equilibration_dt(cfg),
+                shepard_every=model["shepard_every"] if eq["shepard_every"] < 0 else eq["shepard_every"],
+                cohesive_every=eq["cohesive_every"] or model["cohesive_every"])
+
+
 def equilibrium_key(cfg) -> str:
     """Hash of every parameter that shapes the equilibrium drop (and the vdwdrop version)."""
-    eq = {k: v for k, v in cfg["equilibrate"].items() if k not in ("cache", "cache_dir", "dt")}
-    model = dict(cfg["model"], dt=equilibration_dt(cfg))
+    eq = {k: v for k, v in cfg["equilibrate"].items()
+          if k not in ("cache", "cache_dir", "dt", "shepard_every", "cohesive_every")}
+    model = equilibration_model(cfg)
     if model.get("cohesive_every") == 1:
         del model["cohesive_every"]  # the exact default: keys of drops cached before the option stay valid
     blob = json.dumps({"model": model, "drop": cfg["drop"], "equilibrate": eq, "version": __version__},
@@ -122,8 +132,8 @@ def equilibrate(cfg=None, *, progress=False, use_cache=None, stop=None):
             warnings.warn(f"ignoring unreadable equilibrium cache {path}")
 
     drop = Drop.lattice(dr["nx"], dr["ny"], spacing=dr["spacing"], temperature=dr["temperature"], mass=dr["mass"])
-    kw = dict(integrator_kwargs(cfg), kgc=eq["kgc"], thermostat=dr["temperature"], damping=eq["damping_strong"],
-              dt=equilibration_dt(cfg))
+    kw = dict(integrator_kwargs(dict(cfg, model=equilibration_model(cfg))), kgc=eq["kgc"], thermostat=dr["temperature"],
+              damping=eq["damping_strong"])
     integ = Integrator(drop, **kw)
     dt = integ.dt
     bar = _progress(eq["t_max"], "equilibrate", progress)
