@@ -313,19 +313,30 @@ void Integrator::build_short_list(const RowMatrixX2& positions)
     }
     const std::size_t total = static_cast<std::size_t>(m_nb_chunk.back());
     m_nb_j.resize(total);
-#pragma omp parallel for schedule(static)
-    for (Index c = 0; c < chunks; ++c) {
-        // Padding first (j = i, or 0 in the lanes past the last particle), then the rows.
-        const std::size_t base = chunk_base(c), end = chunk_base(c + 1);
-        for (std::size_t q = base; q < end; ++q)
-            m_nb_j[q] = static_cast<std::int32_t>(lane_particle(c, static_cast<Index>((q - base) % kLanes)));
-        for (Index i = c * kLanes; i < std::min(n, (c + 1) * kLanes); ++i) {
-            std::size_t q = short_first(i);
-            for (Index p = m_vl_start[static_cast<std::size_t>(i)]; p < m_vl_start[static_cast<std::size_t>(i) + 1]; ++p)
-                if (m_nb_keep[static_cast<std::size_t>(p)]) {
-                    m_nb_j[q] = m_vl_j[static_cast<std::size_t>(p)];
-                    q += kLanes;
+#pragma omp parallel
+    {
+        std::vector<std::int32_t> kept;
+#pragma omp for schedule(static)
+        for (Index c = 0; c < chunks; ++c) {
+            const Index slots = chunk_slots(c);
+            for (Index k = 0; k < kLanes; ++k) {
+                // The row's kept entries, gathered without a branch per entry (the test is a
+                // coin flip for a third of them), then its padding (j = i, or 0 in the lanes past
+                // the last particle).
+                const Index i = c * kLanes + k;
+                std::size_t q = chunk_base(c) + static_cast<std::size_t>(k);
+                Index len = 0;
+                if (i < n) {
+                    const Index lb = m_vl_start[static_cast<std::size_t>(i)], le = m_vl_start[static_cast<std::size_t>(i) + 1];
+                    kept.resize(static_cast<std::size_t>(le - lb) + 1);
+                    for (Index p = lb; p < le; ++p) {
+                        kept[static_cast<std::size_t>(len)] = m_vl_j[static_cast<std::size_t>(p)];
+                        len += m_nb_keep[static_cast<std::size_t>(p)];
+                    }
+                    for (Index e = 0; e < len; ++e, q += kLanes) m_nb_j[q] = kept[static_cast<std::size_t>(e)];
                 }
+                for (Index e = len; e < slots; ++e, q += kLanes) m_nb_j[q] = static_cast<std::int32_t>(lane_particle(c, k));
+            }
         }
     }
     m_nb_dx.resize(total);
