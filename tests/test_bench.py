@@ -24,7 +24,8 @@ def test_bench_prints_one_json_line_with_its_figures():
     rec = json.loads(lines[0])
     assert rec["particles"] == 300 and rec["threads"] == 1 and rec["steps"] == 20
     for key in ("particle_steps_per_second", "pairs_per_second_short", "pairs_per_second_long",
-                "seconds_neighbour_build", "step_over_bare_floor", "seconds_divider_floor"):
+                "seconds_neighbour_build", "step_over_bare_floor", "seconds_divider_floor", "seconds_energy",
+                "seconds_verlet_build"):
         assert rec[key] > 0, key
     assert rec["long_pairs"] > rec["short_pairs"] > 0
     assert sum(rec["phase_share"].values()) == pytest.approx(1.0, abs=0.1)

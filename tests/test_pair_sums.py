@@ -123,3 +123,21 @@ def test_pair_sums_with_particles_in_random_index_order(threads):
     assert np.allclose(drho, ref_drho, rtol=0, atol=1e-11 * np.abs(ref_drho).max())
     assert np.allclose(dT, ref_dT, rtol=0, atol=1e-11 * np.abs(ref_dT).max())
     assert np.abs(ref_drho).max() > 1e-3 and np.abs(ref_dT).max() > 1e-3
+
+
+@pytest.mark.parametrize("kernel", ["hyperbolic", "cubic", "wendland_c2"])
+@pytest.mark.parametrize("uniform_mass", [True, False])
+@pytest.mark.parametrize("threads", [1, 2])
+def test_cohesive_density_equals_direct_evaluation(kernel, uniform_mass, threads):
+    # The energy samples' rho^H_i = sum_j m_j W^H_ij (self included), summed in lanes of 8 rows over
+    # the long Verlet list (143 particles: a partial last chunk), against a direct sum.
+    vdwdrop.set_num_threads(threads)
+    d = _drop(13, 11, seed=5, uniform_mass=uniform_mass)
+    integ = vdwdrop.Integrator(d, kernel=kernel)
+    integ.run(2)  # the lists exist and still cover the pairs: the lane path
+    x, m = d.positions, d.mass
+    r = np.sqrt(((x[:, None, :] - x[None, :, :]) ** 2).sum(-1))
+    ref = (m[None, :] * integ.cohesive_kernel.w(r.ravel()).reshape(r.shape)).sum(axis=1)
+    rho_h = integ.cohesive_density()
+    assert np.allclose(rho_h, ref, rtol=1e-13, atol=0)
+    assert integ.energy()["cohesive"] == pytest.approx(-integ.parameters["alpha"] * (m * ref).sum(), rel=1e-13)

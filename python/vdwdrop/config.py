@@ -88,7 +88,7 @@ OPTIONS: list[Option] = [
     Option("equilibrate.damping_weak", float, 0.1, "1/time", "Velocity damping rate afterwards.", ">= 0", _nonneg),
     Option("equilibrate.kgc", bool, False, "-", "KGC while equilibrating (off: with the thermostat on, KGC feeds a slow shape instability; docs/validation.md)."),
     Option("equilibrate.dt", float, 0.0, "time", "Time step of the equilibration (0 = model.dt): a time-step study can start every run from one equilibrium drop.", ">= 0, below the stability limits", _nonneg),
-    Option("equilibrate.shepard_every", int, -1, "steps", "Shepard filter period of the equilibration (-1 = model.shepard_every, 0 = off). The filter period counts steps: with equilibrate.dt, it keeps the filter's interval in time (the drop depends on it; docs/validation.md).", ">= -1", lambda v: v >= -1),
+    Option("equilibrate.shepard_every", int, -1, "steps", "Shepard filter period of the equilibration in steps (-1 = model.shepard_every, 0 = off): with equilibrate.dt, set it to keep the filter's interval in time, on which the drop depends (docs/validation.md).", ">= -1", lambda v: v >= -1),
     Option("equilibrate.cohesive_every", int, 0, "steps", "Multiple time stepping of the equilibration (0 = model.cohesive_every, 1 = exact). With equilibrate.dt = 0.005 and equilibrate.shepard_every = 20, a fast configuration starts from the drop the defaults make.", ">= 0", lambda v: v >= 0),
     Option("equilibrate.t_min", float, 50.0, "time", "Earliest time the settled test may stop equilibration.", ">= 0", _nonneg),
     Option("equilibrate.t_max", float, 300.0, "time", "Equilibration stops here even if not settled (with a warning).", "> 0", _pos),
