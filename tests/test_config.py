@@ -112,3 +112,6 @@ def test_a_fast_configuration_can_equilibrate_as_the_defaults_do():
     assert equilibration_model(off)["shepard_every"] == 0 and equilibrium_key(off) != equilibrium_key(base)
     with pytest.raises(config.ConfigError, match="equilibrate.shepard_every"):
         config.load_config(None, ["equilibrate.shepard_every=-2"])
+    for key in ("model.cohesive_every", "equilibrate.cohesive_every"):
+        with pytest.raises(config.ConfigError, match=f"'{key}' = 3 is not allowed with model.scheme"):
+            config.load_config(None, ["model.scheme=predictor_corrector", f"{key}=3"])

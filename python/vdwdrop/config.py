@@ -181,6 +181,12 @@ def validate_config(cfg: dict) -> dict:
         raise ConfigError(f"'model.H' = {m['H']} is not allowed; it must be >= model.h = {m['h']}")
     if not m["kgc_none"] < m["kgc_full"]:
         raise ConfigError("'model.kgc_none' must be smaller than 'model.kgc_full'")
+    if m["scheme"] != "leapfrog":
+        for key, k in (("model.cohesive_every", m["cohesive_every"]),
+                       ("equilibrate.cohesive_every", out["equilibrate"]["cohesive_every"])):
+            if k > 1:
+                raise ConfigError(f"'{key}' = {k} is not allowed with model.scheme = {m['scheme']!r}; "
+                                  "multiple time stepping needs the leapfrog")
     b = m["beta"]
     d = out["drop"]
     if d["mass"] / d["spacing"] ** 2 >= 1.0 / b:
