@@ -348,6 +348,12 @@ void Integrator::build_short_list(const RowMatrixX2& positions)
     ++m_short_rebuilds;
 }
 
+bool Integrator::masses_uniform() const noexcept
+{
+    const Real* m = m_drop.mass().data();
+    return std::all_of(m, m + m_drop.size(), [m0 = m[0]](Real v) { return v == m0; });
+}
+
 void Integrator::pair_pass(PairPassMode mode)
 {
     switch (m_kernel.type()) {
@@ -377,7 +383,7 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
     Real *nb_dx = m_nb_dx.data(), *nb_dy = m_nb_dy.data(), *nb_w = m_nb_w.data();
     Real *nb_gx = m_nb_gx.data(), *nb_gy = m_nb_gy.data();
     const Real m0 = m[0];
-    const bool uniform_mass = std::all_of(m, m + n, [m0](Real v) { return v == m0; });
+    const bool uniform_mass = masses_uniform();
     const bool cohesive = mode.cohesive;
     if (mode.density) compute_volumes();
     const Index chunks = short_chunks();

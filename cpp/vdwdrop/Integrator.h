@@ -198,6 +198,8 @@ private:
     //! L_i, (grad u)_i and P_i of row i from its sums A_i and B_i.
     void finish_density_row(Index i, const Mat2& A, const Mat2& B);
     void force_pass();
+    //! Are all masses equal? Then the passes use m_j = m_0 without a gather (bitwise the same).
+    bool masses_uniform() const noexcept;
     //! rho^H of every particle from the long list (valid at the current positions), summed in
     //! SIMD lanes of kLanes rows, each row in its own order.
     void cohesive_density_lanes(Real* rhoH) const;

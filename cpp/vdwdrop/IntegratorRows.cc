@@ -45,8 +45,7 @@ template <KernelType K> inline Real lane_shape(Real R) noexcept
 
 void Integrator::cohesive_density_lanes(Real* rhoH) const
 {
-    const Real* m = m_drop.mass().data();
-    const bool uniform_mass = std::all_of(m, m + m_drop.size(), [m0 = m[0]](Real v) { return v == m0; });
+    const bool uniform_mass = masses_uniform();
     const Index chunks = (m_drop.size() + kLanes - 1) / kLanes;
 #pragma omp parallel for schedule(static)
     for (Index c = 0; c < chunks; ++c) {
@@ -81,11 +80,10 @@ template <KernelType K, bool UniformMass> inline void Integrator::cohesive_densi
     Index first[kLanes], len[kLanes], self[kLanes];
     Index longest = 0;
     for (Index k = 0; k < kLanes; ++k) {
-        const Index i = c * kLanes + k;
-        const bool row = i < n;
-        self[k] = row ? i : 0;
-        first[k] = row ? m_vl_start[static_cast<std::size_t>(i)] : 0;
-        len[k] = row ? m_vl_start[static_cast<std::size_t>(i) + 1] - first[k] : 0;
+        const bool row = c * kLanes + k < n;
+        self[k] = lane_particle(c, k);
+        first[k] = m_vl_start[static_cast<std::size_t>(self[k])];
+        len[k] = row ? m_vl_start[static_cast<std::size_t>(self[k]) + 1] - first[k] : 0;
         longest = std::max(longest, len[k]);
         xi[k] = x[2 * self[k]];
         yi[k] = x[2 * self[k] + 1];
@@ -157,10 +155,7 @@ void Integrator::density_rows(Index c)
 void Integrator::force_pass()
 {
     const Index chunks = short_chunks();
-    const Real* m = m_drop.mass().data();
-    const Real m0 = m[0];
-    // With every mass equal (always, in the experiment) m_j = m_0 needs no gather (bitwise equal).
-    const bool uniform_mass = std::all_of(m, m + m_drop.size(), [m0](Real v) { return v == m0; });
+    const bool uniform_mass = masses_uniform(); // always, in the experiment
 #pragma omp parallel for schedule(static)
     for (Index c = 0; c < chunks; ++c) {
         if (m_p.kgc)

@@ -29,11 +29,12 @@ def centre_of_mass(x, m=None):
     return (m[:, None] * x).sum(axis=0) / m.sum()
 
 
-def second_moments(x, m=None):
-    """I_kl = sum m (x_k - c_k)(x_l - c_l) / sum m about the centre of mass, shape (2, 2)."""
+def second_moments(x, m=None, centre=None):
+    """I_kl = sum m (x_k - c_k)(x_l - c_l) / sum m about the centre of mass, shape (2, 2).
+    ``centre``: centre_of_mass(x, m) where the caller has it already."""
     x = np.asarray(x, dtype=float)
     m = np.ones(len(x)) if m is None else np.asarray(m, dtype=float)
-    d = x - centre_of_mass(x, m)
+    d = x - (centre_of_mass(x, m) if centre is None else centre)
     return (m[:, None, None] * d[:, :, None] * d[:, None, :]).sum(axis=0) / m.sum()
 
 
@@ -47,9 +48,10 @@ def aspect_ratio_principal(x, m=None):
     return _principal(second_moments(x, m))
 
 
-def aspect_ratios(x, m=None):
-    """(aspect_ratio_fixed, aspect_ratio_principal) from one evaluation of the second moments."""
-    I = second_moments(x, m)
+def aspect_ratios(x, m=None, centre=None):
+    """(aspect_ratio_fixed, aspect_ratio_principal) from one evaluation of the second moments
+    (``centre`` as for second_moments)."""
+    I = second_moments(x, m, centre)
     return _fixed(I), _principal(I)
 
 

@@ -228,7 +228,7 @@ def sample(integ, drop, interior_radius) -> dict:
     p = (m[:, None] * u).sum(axis=0)
     d = x - c
     inside = np.linalg.norm(d, axis=1) < interior_radius
-    fixed, principal = analysis.aspect_ratios(x, m)
+    fixed, principal = analysis.aspect_ratios(x, m, c)
     return {
         "time": integ.time, "step": integ.step_count,
         "aspect_ratio_fixed": fixed,
