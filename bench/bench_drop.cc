@@ -40,16 +40,19 @@ struct Options {
     Real skin = Parameters().skin; // Verlet-list skin of the timed steps
     int cohesive_every = 1;        // multiple time stepping of the cohesive force
     std::optional<Real> short_skin; // skin of the short Verlet list (unset: the default)
+    std::string index_order = "radius"; // particle indices of the disc: by radius, or row by row
 };
 
 [[noreturn]] void usage(int code)
 {
     std::printf(
         "usage: vdwdrop-bench [--particles N] [--threads N] [--steps K] [--repetitions R] [--kernel NAME]\n"
-        "                     [--skin S] [--short-skin S] [--cohesive-every K]\n"
+        "                     [--skin S] [--short-skin S] [--cohesive-every K] [--index-order radius|rows]\n"
         "                     [--output RUN.h5 [--aspect-ratio L] [--sample-every S] [--frame-every F]]\n"
         "Times neighbour build, density summation (h and H), a bare distance+dW/dr sweep and K full\n"
         "integrator steps of an N-particle lattice disc at the liquid density; prints one JSON line.\n"
+        "The disc's particles are indexed by distance from its centre (radius, the default) or row by\n"
+        "row, as Drop.lattice indexes a real drop (rows).\n"
         "With --output, also shears the disc to aspect ratio L, runs K steps and writes the run file\n"
         "(schema vdwdrop-run/1, as `vdwdrop run` writes) with samples every S and frames every F steps.\n");
     std::exit(code);
@@ -93,6 +96,13 @@ Options parse(int argc, char** argv)
         else if (f == "--steps") o.steps = parse_long("--steps", v, 0);
         else if (f == "--repetitions") o.repetitions = int(parse_long("--repetitions", v, 1));
         else if (f == "--kernel") o.kernel = v;
+        else if (f == "--index-order") {
+            o.index_order = v;
+            if (o.index_order != "radius" && o.index_order != "rows") {
+                std::fprintf(stderr, "vdwdrop-bench: --index-order needs radius or rows, got '%s'\n", v);
+                std::exit(2);
+            }
+        }
         else if (f == "--output") o.output = v;
         else if (f == "--aspect-ratio") o.aspect_ratio = parse_double("--aspect-ratio", v, 0, true);
         else if (f == "--skin") o.skin = parse_double("--skin", v, 0, false);
@@ -108,8 +118,9 @@ Options parse(int argc, char** argv)
     return o;
 }
 
-//! The N lattice points nearest the origin, spacing set by the vdW liquid density at T = 0.2.
-Drop lattice_disc(Index n, Real density)
+//! The N lattice points nearest the origin, spacing set by the vdW liquid density at T = 0.2,
+//! indexed by distance from the origin or (rows) by y, then x.
+Drop lattice_disc(Index n, Real density, const std::string& index_order)
 {
     const Real d = std::sqrt(1.0 / density);
     const Index side = static_cast<Index>(std::ceil(std::sqrt(double(n) / 3.14159265358979) * 2 + 4));
@@ -120,6 +131,11 @@ Drop lattice_disc(Index n, Real density)
             pts.emplace_back(p.squaredNorm(), p);
         }
     std::stable_sort(pts.begin(), pts.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+    pts.resize(static_cast<std::size_t>(n));
+    if (index_order == "rows")
+        std::sort(pts.begin(), pts.end(), [](const auto& l, const auto& r) {
+            return l.second[1] < r.second[1] || (l.second[1] == r.second[1] && l.second[0] < r.second[0]);
+        });
     RowMatrixX2 x(n, 2);
     for (Index i = 0; i < n; ++i) x.row(i) = pts[static_cast<std::size_t>(i)].second.transpose();
     return Drop(x, RowMatrixX2::Zero(n, 2), VectorX::Constant(n, 0.2), VectorX::Ones(n), VectorX::Constant(n, density));
@@ -221,7 +237,7 @@ int main(int argc, char** argv)
         if (o.threads > 0) set_num_threads(o.threads);
         const Parameters p;
         const Kernel ks(o.kernel, p.h), kl(o.kernel, p.H);
-        Drop drop = lattice_disc(o.particles, 1.894427);
+        Drop drop = lattice_disc(o.particles, 1.894427, o.index_order);
         const RowMatrixX2& x = drop.positions();
         const Index n = drop.size();
         CellList cells(ks.support(), kl.support());
@@ -318,7 +334,7 @@ int main(int argc, char** argv)
         const double t_lists = best_of(o.repetitions, [&] { integ.set_verlet_reference(RowMatrixX2(integ.drop().positions())); });
         const BuildInfo b = build_info();
 
-        std::printf("{\"particles\": %lld, \"threads\": %d, \"cohesive_every\": %d, \"repetitions\": %d, \"steps\": %lld, \"kernel\": \"%s\", "
+        std::printf("{\"particles\": %lld, \"threads\": %d, \"cohesive_every\": %d, \"repetitions\": %d, \"steps\": %lld, \"kernel\": \"%s\", \"index_order\": \"%s\", "
                     "\"short_pairs\": %lld, \"long_pairs\": %lld, "
                     "\"seconds_neighbour_build\": %.6g, \"seconds_density_short\": %.6g, \"seconds_density_long\": %.6g, "
                     "\"pairs_per_second_density_short\": %.6g, \"pairs_per_second_density_long\": %.6g, "
@@ -329,7 +345,7 @@ int main(int argc, char** argv)
                     "\"seconds_energy\": %.6g, \"seconds_verlet_build\": %.6g, "
                     "\"phase_share\": {\"neighbours\": %.4f, \"pairs_and_cohesive\": %.4f, \"density\": %.4f, \"force\": %.4f, \"integration\": %.4f}, \"list_rebuilds\": %lld, \"short_list_rebuilds\": %lld, "
                     "\"version\": \"%s\", \"compiler\": \"%s\", \"flags\": \"%s\", \"checksum\": %.6g}\n",
-                    (long long)n, get_num_threads(), o.cohesive_every, o.repetitions, (long long)o.steps, o.kernel.c_str(),
+                    (long long)n, get_num_threads(), o.cohesive_every, o.repetitions, (long long)o.steps, o.kernel.c_str(), o.index_order.c_str(),
                     (long long)short_pairs, (long long)long_pairs, t_build, t_sum_short, t_sum_long,
                     double(short_pairs) / t_sum_short, double(long_pairs) / t_sum_long, t_bare_short, t_bare_long, floor_step,
                     t_steps, per_step, per_step > 0 ? double(n) / per_step : 0.0,
@@ -342,7 +358,7 @@ int main(int argc, char** argv)
                     t_steps > 0 ? ph.integration / t_steps : 0.0, (long long)integ.list_rebuilds(), (long long)integ.short_list_rebuilds(), b.version.c_str(), b.compiler.c_str(),
                     b.flags.c_str(), sink + rho.sum());
         if (!o.output.empty()) {
-            write_run(o, lattice_disc(o.particles, 1.894427), 1.894427);
+            write_run(o, lattice_disc(o.particles, 1.894427, o.index_order), 1.894427);
             std::fprintf(stderr, "vdwdrop-bench: wrote %s\n", o.output.c_str());
         }
     } catch (const std::exception& e) {
