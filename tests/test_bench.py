@@ -51,3 +51,41 @@ def test_bench_run_file_opens_with_info_and_analyze(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "period" in text and "energy drift" in text
     assert abs(io.RunFile(h5).analysis["energy_drift"]) < 1e-4
+
+
+def run_two_core_ceiling(*args):
+    script = pathlib.Path(__file__).parents[1] / "scripts/two_core_ceiling.py"
+    return subprocess.run(["python3", str(script), *args], capture_output=True, text=True)
+
+
+def test_two_core_ceiling_ratios_are_those_of_its_runs():
+    out = run_two_core_ceiling("--bench", bench_binary(), "--rounds", "1", "--steps", "20", "--particles", "300")
+    assert out.returncode == 0, out.stderr
+    row, summary = (json.loads(line) for line in out.stdout.strip().splitlines())
+    alone = row["alone_particle_steps_per_second"]
+    assert row["pair_speedup"] == pytest.approx(row["pair_particle_steps_per_second"] / alone, rel=1e-3)
+    assert row["thread_speedup"] == pytest.approx(row["threads_particle_steps_per_second"] / alone, rel=1e-3)
+    assert row["threads_over_pair"] == pytest.approx(row["thread_speedup"] / row["pair_speedup"], rel=1e-3)
+    # Two processes did the work twice: at least as much CPU time as one alone, within timer noise.
+    assert row["pair_cpu_s"] > 1.5 * row["alone_cpu_s"] > 0
+    assert summary["median"]["pair_speedup"] == pytest.approx(row["pair_speedup"], rel=1e-3)
+    assert summary["particles"] == 300 and summary["rounds"] == 1
+
+
+def test_two_core_ceiling_names_a_missing_bench():
+    out = run_two_core_ceiling("--bench", "/nonexistent/vdwdrop-bench")
+    assert out.returncode == 2 and "--bench" in out.stderr
+
+
+def test_bench_index_order_permutes_the_same_disc():
+    recs = {}
+    for order in ("radius", "rows"):
+        out = subprocess.run([bench_binary(), "--particles", "300", "--steps", "5", "--repetitions", "1",
+                              "--threads", "1", "--index-order", order], capture_output=True, text=True, check=True)
+        recs[order] = json.loads(out.stdout)
+        assert recs[order]["index_order"] == order
+    # The same points in another order: the same pairs within 2h and 2H.
+    assert recs["rows"]["short_pairs"] == recs["radius"]["short_pairs"] > 0
+    assert recs["rows"]["long_pairs"] == recs["radius"]["long_pairs"] > 0
+    bad = subprocess.run([bench_binary(), "--index-order", "spiral"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "--index-order" in bad.stderr and "radius or rows" in bad.stderr
