@@ -4,6 +4,7 @@ import json
 import os
 import pathlib
 import subprocess
+import sys
 
 import pytest
 
@@ -55,7 +56,7 @@ def test_bench_run_file_opens_with_info_and_analyze(tmp_path, capsys):
 
 def run_two_core_ceiling(*args):
     script = pathlib.Path(__file__).parents[1] / "scripts/two_core_ceiling.py"
-    return subprocess.run(["python3", str(script), *args], capture_output=True, text=True)
+    return subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True)
 
 
 def test_two_core_ceiling_ratios_are_those_of_its_runs():
