@@ -15,6 +15,8 @@ def test_defaults_are_the_paper_case():
     assert cfg["drop"]["nx"] * cfg["drop"]["ny"] == 2500 and cfg["experiment"]["aspect_ratio"] == 4.0
     assert cfg["experiment"]["t_end"] == 400.0
     assert cfg["model"]["kgc"] is False  # chosen by measurement, docs/validation.md
+    assert (cfg["model"]["density"], cfg["model"]["work"], cfg["equilibrate"]["density"]) == (
+        "continuity", "own", "normalised_summation")
     assert config.validate_config(cfg) == cfg
 
 
@@ -88,14 +90,14 @@ def test_a_fast_configuration_can_equilibrate_as_the_defaults_do():
 
     small = ["drop.nx=8", "drop.ny=8", "equilibrate.t_min=2", "equilibrate.t_max=4", "equilibrate.check_every=2",
              "equilibrate.cache=false"]
-    fast = ["model.dt=0.02", "model.shepard_every=5", "model.cohesive_every=3"]
-    as_defaults = ["equilibrate.dt=0.005", "equilibrate.shepard_every=20", "equilibrate.cohesive_every=1"]
+    fast = ["model.dt=0.02", "model.cohesive_every=3"]
+    as_defaults = ["equilibrate.dt=0.005", "equilibrate.cohesive_every=1"]
     base = config.load_config(None, small)
     own = config.load_config(None, small + fast)
     shared = config.load_config(None, small + fast + as_defaults)
     m = equilibration_model(shared)
-    assert (m["dt"], m["shepard_every"], m["cohesive_every"]) == (0.005, 20, 1)
-    assert equilibration_model(own)["shepard_every"] == 5 and equilibration_model(own)["cohesive_every"] == 3
+    assert (m["dt"], m["density"], m["cohesive_every"]) == (0.005, "normalised_summation", 1)
+    assert equilibration_model(own)["cohesive_every"] == 3
     assert equilibrium_key(shared) == equilibrium_key(base) != equilibrium_key(own)
     with pytest.warns(UserWarning, match="t_max"):
         d_base, i_base = equilibrate(base)
@@ -107,9 +109,16 @@ def test_a_fast_configuration_can_equilibrate_as_the_defaults_do():
     assert np.array_equal(d_shared.positions, d_base.positions)
     assert np.array_equal(d_shared.density, d_base.density)
     assert not np.array_equal(d_own.positions, d_base.positions)
-    # Shepard off for the equilibration alone is a value of its own (0), distinct from "as the model" (-1).
-    off = config.load_config(None, small + ["equilibrate.shepard_every=0"])
-    assert equilibration_model(off)["shepard_every"] == 0 and equilibrium_key(off) != equilibrium_key(base)
+    # The paper-style filter for a continuity equilibration alone is a value of its own (20), distinct
+    # from "as the model" (-1, the model's 0); a summed equilibration density refuses it, naming the key.
+    cont = small + ["equilibrate.density=continuity"]
+    on = config.load_config(None, cont + ["equilibrate.shepard_every=20"])
+    assert equilibration_model(on)["shepard_every"] == 20
+    assert equilibrium_key(on) != equilibrium_key(config.load_config(None, cont)) != equilibrium_key(base)
+    with pytest.raises(config.ConfigError, match="'equilibrate.shepard_every' = 20 is not allowed with equilibrate.density"):
+        config.load_config(None, small + ["equilibrate.shepard_every=20"])
+    with pytest.raises(config.ConfigError, match="'model.shepard_every' = 20 is not allowed with model.density = 'summation'"):
+        config.load_config(None, ["model.density=summation", "model.shepard_every=20"])
     with pytest.raises(config.ConfigError, match="equilibrate.shepard_every"):
         config.load_config(None, ["equilibrate.shepard_every=-2"])
     for key in ("model.cohesive_every", "equilibrate.cohesive_every"):

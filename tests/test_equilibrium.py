@@ -39,7 +39,7 @@ def test_condensed_block_is_round_at_liquid_density():
     # Equilibration protocol of vdwdrop.equilibrate (see docs/validation.md): thermostat at T0,
     # strong damping through the first collapse, then weak damping; KGC off while equilibrating.
     d = vdwdrop.Drop.lattice(50, 50, spacing=0.75, temperature=0.2)
-    integ = vdwdrop.Integrator(d, thermostat=0.2, damping=1.0, kgc=False)
+    integ = vdwdrop.Integrator(d, thermostat=0.2, damping=1.0, kgc=False, density="normalised_summation")
     assert roundness(d.positions) > 0.1  # a square to start with
     integ.run(2000)  # t = 10
     integ.damping = 0.1
@@ -55,8 +55,8 @@ def test_condensed_block_is_round_at_liquid_density():
     assert R == pytest.approx(20.5, rel=0.01)
     assert np.sqrt(2 * np.mean(r**2)) == pytest.approx(R, rel=0.03)
     # Laplace: the mechanical (virial) interior pressure is the jump sigma / R, with sigma near the
-    # fit over drop sizes in docs/validation.md (2.01 +- 0.14) and the 2.2 the small-amplitude
-    # period implies; the continuum mean-field value 3.9 is an upper estimate for the smoothed model.
+    # held drops of docs/validation.md ("Density treatment": 3.38 at N = 900, 3.39 here at t = 80);
+    # the continuum mean-field value 3.9 is an upper estimate for the smoothed model.
     inside = r < 0.5 * R
     p_in = vdwdrop.analysis.virial_pressure(d.positions, d.velocities, d.mass, d.density, integ.pair_virial(), inside)
-    assert 1.5 < p_in * R < 2.6
+    assert 3.2 < p_in * R < 3.6

@@ -67,7 +67,7 @@ def test_kgc_velocity_gradient_exact_for_linear_field(drop_factory):
     d = drop_factory(20, jitter=0.1, seed=5)
     G = np.array([[0.3, -0.7], [1.1, 0.2]])
     d.velocities = d.positions @ G.T  # u_k = G_kl x_l
-    integ = vdwdrop.Integrator(d)
+    integ = vdwdrop.Integrator(d, kgc=True)
     grad = integ.velocity_gradient()
     r = np.linalg.norm(d.positions, axis=1)
     interior = r < 4.0
@@ -155,7 +155,8 @@ GOOD = dict(dt=0.005, kernel="hyperbolic", h=1.35, H=2.7, alpha=2.0, beta=0.5, k
     [("dt", 0.0), ("dt", -1.0), ("dt", np.nan), ("kernel", "gauss"), ("h", 0.0), ("H", 1.0), ("H", -2.0),
      ("alpha", -1.0), ("beta", 0.0), ("k", 0.0), ("xi", -2.0), ("kappa", -1.0), ("eta", -0.1), ("zeta", -0.1),
      ("shepard_every", -1), ("thermostat", 0.0), ("thermostat", -0.2), ("damping", -1.0), ("scheme", "rk9"),
-     ("heat_regulariser", 0.0), ("skin", -0.1), ("kgc_none", 0.9)],
+     ("heat_regulariser", 0.0), ("skin", -0.1), ("kgc_none", 0.9), ("density", "sph"), ("work", "half"),
+     ("shepard_full", -1.0), ("delta", -0.1), ("delta_sound_speed", 0.0)],
 )
 def test_bad_parameter_raises_value_error_naming_it(key, value):
     kw = dict(GOOD, **{key: value})
@@ -164,9 +165,22 @@ def test_bad_parameter_raises_value_error_naming_it(key, value):
 
 
 def test_parameters_round_trip():
-    integ = vdwdrop.Integrator(vdwdrop.Drop.lattice(3, 3), eta=0.1, thermostat=0.2)
+    integ = vdwdrop.Integrator(vdwdrop.Drop.lattice(3, 3), eta=0.1, thermostat=0.2, kgc=True, density="summation")
     p = integ.parameters
     assert p["eta"] == 0.1 and p["thermostat"] == 0.2 and p["kernel"] == "hyperbolic" and p["kgc"] is True
+    assert p["density"] == "summation"
+
+
+def test_integrator_and_configuration_run_one_scheme():
+    # vdwdrop.Integrator(drop), `vdwdrop run` and vdwdrop-bench share Parameters' defaults.
+    from vdwdrop import config
+
+    p = vdwdrop.Integrator(vdwdrop.Drop.lattice(3, 3)).parameters
+    model = config.default_config()["model"]
+    shared = set(p) & set(model)
+    assert {"kgc", "density", "work", "shepard_every", "delta", "dt", "eta", "h", "H"} <= shared
+    assert {k: p[k] for k in shared} == {k: model[k] for k in shared}
+    assert (p["kgc"], p["density"], p["work"], p["shepard_every"]) == (False, "continuity", "own", 0)
 
 
 def test_method_of_planes_equals_virial_pressure_in_a_uniform_lattice():

@@ -67,8 +67,14 @@ def reference(d, p, kernel, cohesive_kernel):
     acc = np.einsum("j,ija->ia", m, PG)
     uij = -uji
     drho = np.einsum("j,ija,ija->i", m, uij, G)
-    work = -0.5 * np.einsum("j,ija,ija->i", m, uij, PG)
+    if p["work"] == "own":  # -sum_j m_j S_i/rho_i^2 : (u_ij (x) G_ij)
+        work = -np.einsum("j,ija,ija->i", m, uij, np.einsum("iab,ijb->ija", P, G))
+    else:  # -1/2 sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) : (u_ij (x) G_ij)
+        work = -0.5 * np.einsum("j,ija,ija->i", m, uij, PG)
     reg = p["heat_regulariser"] * p["h"] ** 2
+    # delta-SPH: drho_i/dt += delta h c0 sum_j 2 (rho_j - rho_i) (x_ji . grad_i W_ij) V_j / (r^2 + eps h^2)
+    drho = drho + 2 * p["delta"] * p["h"] * p["delta_sound_speed"] * np.einsum(
+        "ij,ij,j->i", rho[None, :] - rho[:, None], -(xij * g).sum(-1) / (r**2 + reg), V)
     heat = 2 * p["kappa"] * np.einsum(
         "j,ij,ij->i", m, -(xij * g).sum(-1), (T[None, :] - T[:, None]) / (rho[:, None] * rho[None, :] * (r**2 + reg))
     )
@@ -82,18 +88,29 @@ def reference(d, p, kernel, cohesive_kernel):
 @pytest.mark.parametrize(
     "nx, ny, kw, uniform_mass",
     [
-        (13, 11, {}, True),  # 143 particles: the last lane chunk is partial
-        (9, 7, {"kgc": False}, False),
-        (10, 10, {"kernel": "cubic"}, False),
-        (8, 9, {"kernel": "wendland_c2", "eta": 0.1, "zeta": 0.3}, True),
+        (13, 11, {"kgc": True}, True),  # 143 particles: the last lane chunk is partial
+        (9, 7, {}, False),
+        (10, 10, {"kernel": "cubic", "kgc": True, "work": "symmetric"}, False),
+        (8, 9, {"kernel": "wendland_c2", "eta": 0.1, "zeta": 0.3, "kgc": True, "delta": 0.1}, True),
+        (9, 8, {"density": "summation", "kgc": True}, False),
+        (8, 8, {"density": "normalised_summation"}, True),
     ],
 )
 @pytest.mark.parametrize("threads", [1, 2])
 def test_pair_sums_equal_direct_evaluation(nx, ny, kw, uniform_mass, threads):
     vdwdrop.set_num_threads(threads)
     d = _drop(nx, ny, seed=nx * ny, uniform_mass=uniform_mass)
+    rho_given = d.density.copy()
     integ = vdwdrop.Integrator(d, **kw)
     acc, drho, dT = integ.derivatives()
+    # The summation treatments replace the density by rho_i = sum_j m_j W_ij (normalised: divided by
+    # sum_j (m_j / rho_j) W_ij over those sums); the continuity density is the one given.
+    x, m = d.positions, d.mass
+    r = np.sqrt(((x[:, None, :] - x[None, :, :]) ** 2).sum(-1))
+    W = integ.kernel.w(r.ravel()).reshape(r.shape)
+    raw = W @ m
+    expected = {"continuity": rho_given, "summation": raw, "normalised_summation": raw / (W @ (m / raw))}
+    assert np.allclose(d.density, expected[integ.parameters["density"]], rtol=1e-13, atol=0)
     ref_acc, ref_drho, ref_dT, ref_J, ref_L = reference(d, integ.parameters, integ.kernel, integ.cohesive_kernel)
     # Both sides sum the same terms in other orders: agreement to round-off of the largest term.
     assert np.allclose(integ.correction_matrices(), ref_L, rtol=0, atol=1e-12)

@@ -61,9 +61,9 @@ def test_stopped_and_resumed_run_is_bitwise_the_uninterrupted_one(tmp_path, extr
         assert np.array_equal(fr_a[k], fr_b[k]), k
 
 
-def _cli_args(out, cache):
+def _cli_args(out, cache, t_end=60):
     args = [sys.executable, "-m", "vdwdrop", "run", "-q", "-o", str(out)]
-    for s in SMALL[:-3] + ["experiment.t_end=60", "experiment.frame_every=1", "output.checkpoint_every=1",
+    for s in SMALL[:-3] + [f"experiment.t_end={t_end}", "experiment.frame_every=1", "output.checkpoint_every=1",
                            "output.plots=false", f"equilibrate.cache_dir='{cache}'"]:
         args += ["--set", s]
     return args
@@ -95,9 +95,12 @@ def test_signal_ends_the_run_cleanly_with_a_checkpoint(tmp_path, sig, code):
 
 def test_sigkill_leaves_a_readable_file_and_a_checkpoint_to_resume(tmp_path):
     out = tmp_path / "out"
-    proc = subprocess.Popen(_cli_args(out, tmp_path / "cache"), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # A free run long enough that the kill comes before it ends (a completed run removes its checkpoint).
+    proc = subprocess.Popen(_cli_args(out, tmp_path / "cache", t_end=200), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
     _wait_for(out / "checkpoint.h5", proc)
-    time.sleep(1.5)
+    time.sleep(0.5)
+    assert proc.poll() is None
     proc.kill()
     proc.communicate()
     run = io.RunFile(out / "run.h5")  # opens, with every frame flushed before the kill
@@ -109,7 +112,7 @@ def test_sigkill_leaves_a_readable_file_and_a_checkpoint_to_resume(tmp_path):
     run = io.RunFile(out / "run.h5")
     assert run.attrs["status"] == "completed"
     t = run.timeseries["time"]
-    assert np.all(np.diff(t) > 0) and t[-1] == pytest.approx(60.0)
+    assert np.all(np.diff(t) > 0) and t[-1] == pytest.approx(200.0)
 
 
 def test_numerical_failure_exits_3_naming_step_and_particle(tmp_path, capsys):

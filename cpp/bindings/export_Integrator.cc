@@ -45,7 +45,13 @@ py::dict parameters_dict(const Parameters& p)
     d["kgc_none"] = p.kgc_none;
     d["kgc_full"] = p.kgc_full;
     d["skin"] = p.skin;
+    d["density"] = p.density;
+    d["work"] = p.work;
     d["shepard_every"] = p.shepard_every;
+    d["shepard_none"] = p.shepard_none;
+    d["shepard_full"] = p.shepard_full;
+    d["delta"] = p.delta;
+    d["delta_sound_speed"] = p.delta_sound_speed;
     d["thermostat"] = p.thermostat_on ? py::object(py::float_(p.thermostat)) : py::object(py::none());
     d["damping"] = p.damping;
     d["scheme"] = p.scheme;
@@ -79,6 +85,10 @@ void export_Integrator(py::module_& m)
         }
     });
 
+    const Parameters defaults;
+    m.def("default_parameters", [defaults]() { return parameters_dict(defaults); },
+          "The model's defaults (Parameters), as a dict of the Integrator's keyword names.");
+
     py::class_<Integrator>(m, "Integrator", R"pbdoc(
 Advances a Drop with the modified SPH van der Waals model (physics.md sections 3-6).
 
@@ -111,7 +121,8 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
         .def(py::init([](Drop& drop, Real dt, const std::string& kernel, Real h, Real H, Real alpha, Real beta,
                          Real k, Real xi, Real kappa, Real eta, Real zeta, bool kgc, int shepard_every,
                          std::optional<Real> thermostat, Real damping, const std::string& scheme,
-                         Real heat_regulariser, Real kgc_none, Real kgc_full, Real skin, int cohesive_every, std::optional<Real> short_skin) {
+                         Real heat_regulariser, Real kgc_none, Real kgc_full, Real skin, int cohesive_every, std::optional<Real> short_skin,
+                         const std::string& density, const std::string& work, Real shepard_none, Real shepard_full, Real delta, Real delta_sound_speed) {
                  Parameters p;
                  p.dt = dt;
                  p.kernel = kernel;
@@ -136,13 +147,24 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
                  p.skin = skin;
                  p.cohesive_every = cohesive_every;
                  p.short_skin = short_skin;
+                 p.density = density;
+                 p.work = work;
+                 p.shepard_none = shepard_none;
+                 p.shepard_full = shepard_full;
+                 p.delta = delta;
+                 p.delta_sound_speed = delta_sound_speed;
                  return new Integrator(drop, p);
              }),
-             "drop"_a, py::kw_only(), "dt"_a = 0.005, "kernel"_a = "hyperbolic", "h"_a = 1.35, "H"_a = 2.7,
-             "alpha"_a = 2.0, "beta"_a = 0.5, "k"_a = 1.0, "xi"_a = 2.0, "kappa"_a = 5.0, "eta"_a = 1.0,
-             "zeta"_a = 0.1, "kgc"_a = true, "shepard_every"_a = 20, "thermostat"_a = py::none(),
-             "damping"_a = 0.0, "scheme"_a = "leapfrog", "heat_regulariser"_a = 0.01, "kgc_none"_a = 0.5, "kgc_full"_a = 0.75, "skin"_a = 0.4,
-             "cohesive_every"_a = 1, "short_skin"_a = py::none(),
+             // Every default is Parameters' own (one table: config.py reads them from default_parameters()).
+             "drop"_a, py::kw_only(), "dt"_a = defaults.dt, "kernel"_a = defaults.kernel, "h"_a = defaults.h,
+             "H"_a = defaults.H, "alpha"_a = defaults.alpha, "beta"_a = defaults.beta, "k"_a = defaults.k,
+             "xi"_a = defaults.xi, "kappa"_a = defaults.kappa, "eta"_a = defaults.eta, "zeta"_a = defaults.zeta,
+             "kgc"_a = defaults.kgc, "shepard_every"_a = defaults.shepard_every, "thermostat"_a = py::none(),
+             "damping"_a = defaults.damping, "scheme"_a = defaults.scheme, "heat_regulariser"_a = defaults.heat_regulariser,
+             "kgc_none"_a = defaults.kgc_none, "kgc_full"_a = defaults.kgc_full, "skin"_a = defaults.skin,
+             "cohesive_every"_a = defaults.cohesive_every, "short_skin"_a = py::none(), "density"_a = defaults.density, "work"_a = defaults.work,
+             "shepard_none"_a = defaults.shepard_none, "shepard_full"_a = defaults.shepard_full,
+             "delta"_a = defaults.delta, "delta_sound_speed"_a = defaults.delta_sound_speed,
              py::keep_alive<1, 2>())
         .def("run", &Integrator::run, "steps"_a, py::call_guard<py::gil_scoped_release>(), R"pbdoc(
 Advance ``steps`` steps (releases the GIL). On a numerical failure raises NumericalError naming

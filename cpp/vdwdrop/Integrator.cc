@@ -110,18 +110,12 @@ Integrator::Integrator(Drop& drop, Parameters params)
     m_P.assign(static_cast<std::size_t>(n), Mat2::Zero());
 
     m_acoh = RowMatrixX2::Zero(n, 2);
-    if (drop.density_unset()) {
-        // Summation density rho_i = sum_j m_j W_ij (self included).
+    if (m_p.summation_density() || drop.density_unset()) {
+        // The density treatment's own density; an unset continuity density starts from the
+        // normalised sum, which has no deficit at the free surface (docs/validation.md).
         update_verlet_list();
         pair_pass(PairPassMode());
-        const auto& m = drop.mass();
-        const Real w0 = m_kernel.w(0);
-        for (Index i = 0; i < n; ++i) {
-            Real s = m[i] * w0;
-            for (std::size_t q = short_first(i), e = short_end(i); q < e; q += kLanes)
-                s += m[m_nb_j[q]] * m_nb_w[q];
-            drop.density()[i] = s;
-        }
+        sum_density(m_p.density != "summation");
     }
     for (Index i = 0; i < n; ++i) {
         if (drop.density()[i] >= m_inv_b) {
@@ -534,8 +528,10 @@ template <KernelType K> Real Integrator::bare_sweep_impl() const
 
 void Integrator::shepard_filter()
 {
-    // rho_i <- sum_j m_j W_ij / sum_j (m_j / rho_j) W_ij, self included.
+    // rho_i <- sum_j m_j W_ij / s_i with s_i = sum_j (m_j / rho_j) W_ij, self included, blended
+    // with the unfiltered rho_i by s_i between shepard_none and shepard_full.
     const Index n = m_drop.size();
+    const Real s_none = m_p.shepard_none, s_full = m_p.shepard_full;
     const VectorX& m = m_drop.mass();
     const VectorX rho_old = m_drop.density();
     VectorX& rho = m_drop.density();
@@ -549,7 +545,35 @@ void Integrator::shepard_filter()
             num += m[j] * w;
             den += m[j] / rho_old[j] * w;
         }
-        rho[i] = num / den;
+        const Real w = s_full > 0 ? std::clamp((den - s_none) / (s_full - s_none), Real(0), Real(1)) : Real(1);
+        rho[i] = w == 1 ? num / den : w * (num / den) + (1 - w) * rho_old[i];
+    }
+}
+
+void Integrator::sum_density(bool normalised)
+{
+    // rho_i = sum_j m_j W_ij (self included); normalised: rho_i / s_i with
+    // s_i = sum_j (m_j / rho_j) W_ij over those sums, the kernel's volume sum (1 with full support;
+    // physics.md section 4).
+    const Index n = m_drop.size();
+    const VectorX& m = m_drop.mass();
+    VectorX& rho = m_drop.density();
+    const Real w0 = m_kernel.w(0);
+    m_V.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        Real s = m[i] * w0;
+        for (std::size_t q = short_first(i), e = short_end(i); q < e; q += kLanes) s += m[m_nb_j[q]] * m_nb_w[q];
+        rho[i] = s;
+        m_V[static_cast<std::size_t>(i)] = m[i] / s;
+    }
+    if (!normalised) return;
+    VectorX raw = rho;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        Real s = m_V[static_cast<std::size_t>(i)] * w0;
+        for (std::size_t q = short_first(i), e = short_end(i); q < e; q += kLanes) s += m_V[static_cast<std::size_t>(m_nb_j[q])] * m_nb_w[q];
+        rho[i] = raw[i] / s;
     }
 }
 
@@ -633,13 +657,18 @@ void Integrator::evaluate(bool shepard, Index at_step, bool weights)
     m_times.neighbours += clock.lap();
     const int every = m_p.cohesive_every;
     const bool sample = every == 1 || m_coh.last_step < 0 || at_step % every == 0;
-    // Without a Shepard filter in between, the density rows are fused into the pair pass.
-    if (!shepard) check_state("in the derivative evaluation");
-    pair_pass({sample, weights || shepard, !shepard});
+    // Without a Shepard filter or a summed density in between, the density rows are fused into
+    // the pair pass.
+    const bool summed = m_p.summation_density();
+    if (!shepard && !summed) check_state("in the derivative evaluation");
+    pair_pass({sample, weights || shepard || summed, !shepard && !summed});
     if (every > 1) schedule_cohesive(sample, at_step);
     m_times.pairs += clock.lap();
-    if (shepard) {
-        shepard_filter();
+    if (summed || shepard) {
+        if (summed)
+            sum_density(m_p.density == "normalised_summation");
+        else
+            shepard_filter();
         check_state("in the derivative evaluation");
         density_pass();
         m_times.density += clock.lap();
@@ -662,23 +691,25 @@ void Integrator::step_leapfrog()
     // evaluating them at the half-step values instead makes the scheme first order.
     Clock clock;
     const Real half = 0.5 * m_p.dt;
+    // A summed density is not integrated: each evaluation sets it from the positions.
     Drop& d = m_drop;
+    const bool evolved = !m_p.summation_density();
     d.velocities() += half * m_d.acceleration;
-    d.density() += half * m_d.density_rate;
+    if (evolved) d.density() += half * m_d.density_rate;
     d.temperature() += half * m_d.temperature_rate;
     d.positions() += m_p.dt * d.velocities();
     m_half_u = d.velocities();
     m_half_rho = d.density();
     m_half_T = d.temperature();
     d.velocities() += half * m_d.acceleration;
-    d.density() += half * m_d.density_rate;
+    if (evolved) d.density() += half * m_d.density_rate;
     d.temperature() += half * m_d.temperature_rate;
     m_times.integration += clock.lap();
     // W_ij only when the Shepard filter at the end of the step needs them.
     evaluate(false, m_step + 1, shepard_due());
     clock.lap();
     d.velocities() = m_half_u + half * m_d.acceleration;
-    d.density() = m_half_rho + half * m_d.density_rate;
+    if (evolved) d.density() = m_half_rho + half * m_d.density_rate;
     d.temperature() = m_half_T + half * m_d.temperature_rate;
     // The pair data are those of the final positions, so the Shepard filter can use them.
     if (shepard_due()) shepard_filter();
@@ -690,6 +721,7 @@ void Integrator::step_predictor_corrector()
 {
     // Heun: y* = y0 + dt f(y0);  y1 = y0 + dt/2 (f(y0) + f(y*)).
     Drop& d = m_drop;
+    const bool evolved = !m_p.summation_density();
     evaluate(shepard_due(), m_step, false);
     Clock clock;
     const RowMatrixX2 x0 = d.positions(), u0 = d.velocities();
@@ -698,7 +730,7 @@ void Integrator::step_predictor_corrector()
     const Real dt = m_p.dt;
     d.positions() = x0 + dt * u0;
     d.velocities() = u0 + dt * d0.acceleration;
-    d.density() = rho0 + dt * d0.density_rate;
+    if (evolved) d.density() = rho0 + dt * d0.density_rate;
     d.temperature() = T0 + dt * d0.temperature_rate;
     const RowMatrixX2 u_pred = d.velocities();
     m_times.integration += clock.lap();
@@ -706,9 +738,15 @@ void Integrator::step_predictor_corrector()
     clock.lap();
     d.positions() = x0 + 0.5 * dt * (u0 + u_pred);
     d.velocities() = u0 + 0.5 * dt * (d0.acceleration + m_d.acceleration);
-    d.density() = rho0 + 0.5 * dt * (d0.density_rate + m_d.density_rate);
+    if (evolved) d.density() = rho0 + 0.5 * dt * (d0.density_rate + m_d.density_rate);
     d.temperature() = T0 + 0.5 * dt * (d0.temperature_rate + m_d.temperature_rate);
     m_have_d = false; // the last evaluation was at the predictor, not at y1
+    if (!evolved) {
+        // The summed density of the new positions (the next step's evaluation sums it again).
+        update_verlet_list();
+        pair_pass({false, true, false});
+        sum_density(m_p.density == "normalised_summation");
+    }
     apply_controls();
     m_times.integration += clock.lap();
 }

@@ -189,6 +189,9 @@ private:
     template <KernelType K> void pair_pass_impl(PairPassMode mode);
     template <KernelType K> Real bare_sweep_impl() const;
     void shepard_filter();
+    //! The summation density rho_i = sum_j m_j W_ij from the pair data (normalised: divided by
+    //! the kernel's volume sum over those densities).
+    void sum_density(bool normalised);
     void density_pass();
     //! V_j = m_j / rho_j, once per particle for the density rows.
     void compute_volumes();
@@ -205,7 +208,7 @@ private:
     void cohesive_density_lanes(Real* rhoH) const;
     template <KernelType K, bool UniformMass> void cohesive_density_rows(Index c, Real* rhoH) const;
     //! The force-pass sums of the rows of short-list chunk c.
-    template <bool Kgc, bool UniformMass> void force_rows(Index c);
+    template <bool Kgc, bool UniformMass, bool Diffusion> void force_rows(Index c);
     void step_leapfrog();
     void step_predictor_corrector();
     void apply_controls();

@@ -158,14 +158,21 @@ void Integrator::force_pass()
     const bool uniform_mass = masses_uniform(); // always, in the experiment
 #pragma omp parallel for schedule(static)
     for (Index c = 0; c < chunks; ++c) {
-        if (m_p.kgc)
-            uniform_mass ? force_rows<true, true>(c) : force_rows<true, false>(c);
-        else
-            uniform_mass ? force_rows<false, true>(c) : force_rows<false, false>(c);
+        if (m_p.delta > 0) {
+            if (m_p.kgc)
+                uniform_mass ? force_rows<true, true, true>(c) : force_rows<true, false, true>(c);
+            else
+                uniform_mass ? force_rows<false, true, true>(c) : force_rows<false, false, true>(c);
+        } else {
+            if (m_p.kgc)
+                uniform_mass ? force_rows<true, true, false>(c) : force_rows<true, false, false>(c);
+            else
+                uniform_mass ? force_rows<false, true, false>(c) : force_rows<false, false, false>(c);
+        }
     }
 }
 
-template <bool Kgc, bool UniformMass> inline void Integrator::force_rows(Index c)
+template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::force_rows(Index c)
 {
     const Index n = m_drop.size();
     const Real* u = m_drop.velocities().data();
@@ -181,6 +188,8 @@ template <bool Kgc, bool UniformMass> inline void Integrator::force_rows(Index c
     const Real kappa2 = 2 * m_p.kappa;
     const Real reg = m_p.heat_regulariser * m_p.h * m_p.h;
     const Real inv_c = 1.0 / m_p.heat_capacity();
+    const Real diffusion = 2 * m_p.delta * m_p.h * m_p.delta_sound_speed;
+    const bool own_work = m_p.work == "own";
     const Index i0 = c * kLanes;
     const std::size_t base = chunk_base(c);
     const Index slots = chunk_slots(c);
@@ -225,13 +234,21 @@ template <bool Kgc, bool UniformMass> inline void Integrator::force_rows(Index c
             ay[k] = mul_add(mj, PGy, ay[k]);
             // drho_i/dt = sum_j m_j u_ij . G_ij
             drho[k] = mul_add(mj, mul_add(uxij, Gx, uyij * Gy), drho[k]);
-            // deps_i/dt (work) = -1/2 sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) : (u_ij (x) G_ij)
-            const Real work = mul_add(-(0.5 * mj), mul_add(uxij, PGx, uyij * PGy), de[k]);
+            // deps_i/dt (work), own: -sum_j m_j S_i/rho_i^2 : (u_ij (x) G_ij) (= p_i/rho_i^2 drho_i/dt
+            // plus the viscous dissipation); symmetric: -1/2 sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) : (u_ij (x) G_ij).
+            // Both conserve the total energy exactly with the momentum equation's pair force.
+            const Real PiGx = mul_add(pi[0][k], Gx, pi[2][k] * Gy);
+            const Real PiGy = mul_add(pi[1][k], Gx, pi[3][k] * Gy);
+            const Real work = own_work ? mul_add(-mj, mul_add(uxij, PiGx, uyij * PiGy), de[k])
+                                       : mul_add(-(0.5 * mj), mul_add(uxij, PGx, uyij * PGy), de[k]);
             // deps_i/dt (heat) = kappa sum_j 2 m_j (x_j - x_i).grad_i W_ij (T_j - T_i)
             //                    / (rho_i rho_j (r^2 + 0.01 h^2))
             const Real dx = nb_dx[q], dy = nb_dy[q];
             const Real r2 = mul_add(dx, dx, dy * dy);
             de[k] = work + kappa2 * mj * (-mul_add(dx, gx, dy * gy)) * (T[j] - Ti[k]) / (rhoi[k] * rho[j] * (r2 + reg));
+            // delta-SPH: drho_i/dt += delta h c0 sum_j 2 (rho_j - rho_i) (x_ji . grad_i W_ij) V_j / (r^2 + eps h^2)
+            if constexpr (Diffusion)
+                drho[k] += diffusion * (rho[j] - rhoi[k]) * (-mul_add(dx, gx, dy * gy)) * mj / (rho[j] * (r2 + reg));
         }
     }
     for (Index k = 0; k < kLanes && i0 + k < n; ++k) {
@@ -243,9 +260,13 @@ template <bool Kgc, bool UniformMass> inline void Integrator::force_rows(Index c
     }
 }
 
-template void Integrator::force_rows<true, true>(Index);
-template void Integrator::force_rows<true, false>(Index);
-template void Integrator::force_rows<false, true>(Index);
-template void Integrator::force_rows<false, false>(Index);
+template void Integrator::force_rows<true, true, false>(Index);
+template void Integrator::force_rows<true, false, false>(Index);
+template void Integrator::force_rows<false, true, false>(Index);
+template void Integrator::force_rows<false, false, false>(Index);
+template void Integrator::force_rows<true, true, true>(Index);
+template void Integrator::force_rows<true, false, true>(Index);
+template void Integrator::force_rows<false, true, true>(Index);
+template void Integrator::force_rows<false, false, true>(Index);
 
 } // namespace vdwdrop

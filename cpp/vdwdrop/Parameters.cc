@@ -50,7 +50,28 @@ void Parameters::validate() const
             << " are not allowed; they must satisfy 0 <= kgc_none < kgc_full";
         throw std::invalid_argument(msg.str());
     }
+    if (density != "continuity" && density != "summation" && density != "normalised_summation")
+        throw std::invalid_argument("parameter 'density' = '" + density
+                                    + "' is not allowed; it must be 'continuity', 'summation' or 'normalised_summation'");
+    if (work != "own" && work != "symmetric")
+        throw std::invalid_argument("parameter 'work' = '" + work + "' is not allowed; it must be 'own' or 'symmetric'");
     if (shepard_every < 0) reject("shepard_every", shepard_every, "an integer >= 0 (0 = off)");
+    if (!(shepard_none >= 0) || !(shepard_full >= shepard_none) || !std::isfinite(shepard_full)
+        || (shepard_full == shepard_none && shepard_full != 0)) {
+        std::ostringstream msg;
+        msg << "parameters 'shepard_none' = " << shepard_none << " and 'shepard_full' = " << shepard_full
+            << " are not allowed; they must satisfy 0 <= shepard_none < shepard_full, or both be 0 (filter everywhere)";
+        throw std::invalid_argument(msg.str());
+    }
+    non_negative("delta", delta);
+    positive("delta_sound_speed", delta_sound_speed);
+    if (summation_density() && (shepard_every > 0 || delta > 0)) {
+        std::ostringstream msg;
+        msg << "parameters 'shepard_every' = " << shepard_every << " and 'delta' = " << delta
+            << " are not allowed with density '" << density
+            << "'; they correct an evolved density and must be 0 unless density is 'continuity'";
+        throw std::invalid_argument(msg.str());
+    }
     if (thermostat_on) positive("thermostat", thermostat);
     non_negative("damping", damping);
     if (scheme != "leapfrog" && scheme != "predictor_corrector")

@@ -11,7 +11,9 @@
 namespace vdwdrop {
 
 //! Model and integration parameters in reduced units (m = 1, k = 1, d0 = 0.75).
-//! Defaults are the paper's case (physics.md section 1).
+//! Defaults are the paper's case (docs/physics.md section 1) with the density treatment and work
+//! pairing chosen by measurement (docs/validation.md). This struct is the one table of defaults:
+//! the Python binding and vdwdrop.config read theirs from it.
 struct Parameters {
     Real dt = 0.005;                   //!< time step
     std::string kernel = "hyperbolic"; //!< kernel family for both h and H
@@ -24,12 +26,31 @@ struct Parameters {
     Real kappa = 5.0;                  //!< heat conductivity
     Real eta = 1.0;                    //!< shear viscosity
     Real zeta = 0.1;                   //!< bulk viscosity
-    bool kgc = true;                   //!< kernel gradient correction on the short-range terms
+    bool kgc = false;                  //!< kernel gradient correction on the short-range terms (off by measurement)
     //! KGC is blended out near the surface by the smaller eigenvalue lambda of A_i (1 in the bulk):
     //! L_i = A_i^-1 for lambda >= kgc_full, I for lambda <= kgc_none, linear in between.
     Real kgc_none = 0.5;
     Real kgc_full = 0.75;
-    int shepard_every = 20;            //!< Shepard density filter period in steps (0 = off)
+    //! Density treatment: "continuity" (evolved by the continuity equation, with the optional
+    //! Shepard filter and density diffusion below), "summation" (rho_i = sum_j m_j W_ij at every
+    //! evaluation) or "normalised_summation" (that sum divided by sum_j (m_j / rho_j) W_ij with the
+    //! summed rho_j, so that the truncated support at the free surface does not lower it).
+    std::string density = "continuity";
+    int shepard_every = 0;             //!< Shepard density filter period in steps (0 = off; continuity only)
+    //! Shepard filter blend by the kernel's volume sum s_i = sum_j V_j W_ij (1 with full support):
+    //! full filter for s_i >= shepard_full, none for s_i <= shepard_none, linear between. Both 0:
+    //! every particle filtered.
+    Real shepard_none = 0.0;
+    Real shepard_full = 0.0;
+    //! delta-SPH density diffusion (Molteni & Colagrossi), continuity only: drho_i/dt gains
+    //! delta h c0 sum_j 2 (rho_j - rho_i) (x_ji . grad_i W_ij) / (r^2 + eps h^2) V_j (0 = off).
+    Real delta = 0.0;
+    Real delta_sound_speed = 12.0; //!< c0 of the density diffusion
+    //! Pairing of the thermal energy's work term with the pair force: "own" (particle i's stress
+    //! only, the first law with the continuity rate; a particle's pressure work then scales with
+    //! its own pressure, so it cannot cool below zero on its neighbours' account) or "symmetric"
+    //! (half of the pair's work to each).
+    std::string work = "own";
     bool thermostat_on = false;        //!< hold every temperature at `thermostat`
     Real thermostat = 0.2;             //!< thermostat temperature (used when thermostat_on)
     Real damping = 0.0;                //!< velocity damping rate: u <- u exp(-damping dt) each step
@@ -45,6 +66,8 @@ struct Parameters {
 
     //! Heat capacity per unit mass c = xi k / 2, so that eps = c T.
     Real heat_capacity() const noexcept { return 0.5 * xi * k; }
+    //! Is the density a function of the positions (a summation treatment)?
+    bool summation_density() const noexcept { return density != "continuity"; }
     //! The short list's skin in use.
     Real short_list_skin() const noexcept { return short_skin ? *short_skin : std::min(Real(0.2), skin); }
 

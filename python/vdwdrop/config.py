@@ -16,6 +16,8 @@ import sys
 from dataclasses import dataclass
 from typing import Any, Callable, Optional
 
+from ._core import default_parameters
+
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
@@ -54,28 +56,38 @@ def _frac(v):
     return 0 <= v <= 1
 
 
+# The model's defaults are the C++ Parameters' own, so the configuration, vdwdrop.Integrator and
+# vdwdrop-bench run one scheme.
+_MODEL = default_parameters()
+
 OPTIONS: list[Option] = [
     # model: every parameter of the SPH scheme (physics.md sections 1-6)
-    Option("model.kernel", str, "hyperbolic", "-", "Smoothing kernel for both h and H.", choices=("hyperbolic", "cubic", "wendland_c2")),
-    Option("model.h", float, 1.35, "length", "Short smoothing length (support 2h); the paper's 1.8 d0.", "> 0", _pos),
-    Option("model.H", float, 2.7, "length", "Long (cohesive) smoothing length (support 2H); the paper's 2h.", ">= h", _pos),
-    Option("model.alpha", float, 2.0, "energy length^2 / mass^2", "vdW attraction a.", ">= 0", _nonneg),
-    Option("model.beta", float, 0.5, "length^2 / mass", "vdW excluded volume b; densities stay below 1/b.", "> 0", _pos),
-    Option("model.k", float, 1.0, "energy / (mass temperature)", "Boltzmann constant per unit mass.", "> 0", _pos),
-    Option("model.xi", float, 2.0, "-", "Degrees of freedom; eps = (xi k / 2) T.", "> 0", _pos),
-    Option("model.kappa", float, 5.0, "reduced", "Heat conductivity.", ">= 0", _nonneg),
-    Option("model.eta", float, 1.0, "reduced", "Shear viscosity (1: the paper's 'Re ~ 6'; 0.1: 'Re ~ 60').", ">= 0", _nonneg),
-    Option("model.zeta", float, 0.1, "reduced", "Bulk viscosity.", ">= 0", _nonneg),
-    Option("model.kgc", bool, False, "-", "Kernel gradient correction on the short-range terms (the paper's scheme; off by default: with it the free drop develops a spurious hot, then cold, dense core; docs/validation.md)."),
-    Option("model.kgc_none", float, 0.5, "-", "KGC blend: no correction where the smaller eigenvalue of A_i is below this.", "in [0, kgc_full)", _nonneg),
-    Option("model.kgc_full", float, 0.75, "-", "KGC blend: full correction where the smaller eigenvalue of A_i is above this.", "> kgc_none", _pos),
-    Option("model.shepard_every", int, 20, "steps", "Shepard density filter period (0 = off).", ">= 0", lambda v: v >= 0),
-    Option("model.scheme", str, "leapfrog", "-", "Time integration scheme.", choices=("leapfrog", "predictor_corrector")),
-    Option("model.dt", float, 0.005, "time", "Time step.", "> 0, below the stability limits", _pos),
+    Option("model.kernel", str, _MODEL["kernel"], "-", "Smoothing kernel for both h and H.", choices=("hyperbolic", "cubic", "wendland_c2")),
+    Option("model.h", float, _MODEL["h"], "length", "Short smoothing length (support 2h); the paper's 1.8 d0.", "> 0", _pos),
+    Option("model.H", float, _MODEL["H"], "length", "Long (cohesive) smoothing length (support 2H); the paper's 2h.", ">= h", _pos),
+    Option("model.alpha", float, _MODEL["alpha"], "energy length^2 / mass^2", "vdW attraction a.", ">= 0", _nonneg),
+    Option("model.beta", float, _MODEL["beta"], "length^2 / mass", "vdW excluded volume b; densities stay below 1/b.", "> 0", _pos),
+    Option("model.k", float, _MODEL["k"], "energy / (mass temperature)", "Boltzmann constant per unit mass.", "> 0", _pos),
+    Option("model.xi", float, _MODEL["xi"], "-", "Degrees of freedom; eps = (xi k / 2) T.", "> 0", _pos),
+    Option("model.kappa", float, _MODEL["kappa"], "reduced", "Heat conductivity.", ">= 0", _nonneg),
+    Option("model.eta", float, _MODEL["eta"], "reduced", "Shear viscosity (1: the paper's 'Re ~ 6'; 0.1: 'Re ~ 60').", ">= 0", _nonneg),
+    Option("model.zeta", float, _MODEL["zeta"], "reduced", "Bulk viscosity.", ">= 0", _nonneg),
+    Option("model.kgc", bool, _MODEL["kgc"], "-", "Kernel gradient correction on the short-range terms (the paper's scheme; off by default: with it the free drop develops a spurious hot, then cold, dense core; docs/validation.md)."),
+    Option("model.kgc_none", float, _MODEL["kgc_none"], "-", "KGC blend: no correction where the smaller eigenvalue of A_i is below this.", "in [0, kgc_full)", _nonneg),
+    Option("model.kgc_full", float, _MODEL["kgc_full"], "-", "KGC blend: full correction where the smaller eigenvalue of A_i is above this.", "> kgc_none", _pos),
+    Option("model.density", str, _MODEL["density"], "-", "Density treatment: the summation density sum_j m_j W_ij (a function of the positions), that sum normalised by the kernel's volume sum, or the continuity equation (paper eq. 13; remembers its initial field; see docs/physics.md and docs/validation.md).", choices=("summation", "normalised_summation", "continuity")),
+    Option("model.work", str, _MODEL["work"], "-", "Pairing of the thermal energy's work term: 'own' (particle i's stress, the first law with the continuity rate) or 'symmetric' (half the pair's work to each). Both conserve energy exactly.", choices=("own", "symmetric")),
+    Option("model.shepard_every", int, _MODEL["shepard_every"], "steps", "Shepard density filter period (0 = off; density = continuity only). The paper-style filter: it inflates the free surface (docs/validation.md).", ">= 0", lambda v: v >= 0),
+    Option("model.shepard_none", float, _MODEL["shepard_none"], "-", "Shepard blend: no filter where the kernel's volume sum is below this (0 with shepard_full = 0: filter everywhere).", ">= 0", _nonneg),
+    Option("model.shepard_full", float, _MODEL["shepard_full"], "-", "Shepard blend: full filter where the kernel's volume sum is above this.", "> shepard_none, or 0", _nonneg),
+    Option("model.delta", float, _MODEL["delta"], "-", "delta-SPH density diffusion coefficient (Molteni & Colagrossi; 0 = off; density = continuity only).", ">= 0", _nonneg),
+    Option("model.delta_sound_speed", float, _MODEL["delta_sound_speed"], "velocity", "Sound speed c0 of the density diffusion delta h c0.", "> 0", _pos),
+    Option("model.scheme", str, _MODEL["scheme"], "-", "Time integration scheme.", choices=("leapfrog", "predictor_corrector")),
+    Option("model.dt", float, _MODEL["dt"], "time", "Time step.", "> 0, below the stability limits", _pos),
     Option("model.force_dt", bool, False, "-", "Run even when dt exceeds the stability limits of physics.md section 6 at the liquid density of drop.temperature (otherwise refused)."),
-    Option("model.heat_regulariser", float, 0.01, "-", "eps in the heat-conduction denominator r^2 + eps h^2.", "> 0", _pos),
-    Option("model.skin", float, 0.4, "length", "Skin of the long Verlet list, for speed (it changes results at round-off only; the short list's is min(0.2, skin)).", ">= 0", _nonneg),
-    Option("model.cohesive_every", int, 1, "steps", "Multiple time stepping: sum the cohesive force every this many steps, extrapolated linearly between (1 = every step, the exact scheme; leapfrog only; validated in docs/validation.md).", ">= 1", lambda v: v >= 1),
+    Option("model.heat_regulariser", float, _MODEL["heat_regulariser"], "-", "eps in the heat-conduction denominator r^2 + eps h^2.", "> 0", _pos),
+    Option("model.skin", float, _MODEL["skin"], "length", "Skin of the long Verlet list, for speed (it changes results at round-off only; the short list's is min(0.2, skin)).", ">= 0", _nonneg),
+    Option("model.cohesive_every", int, _MODEL["cohesive_every"], "steps", "Multiple time stepping: sum the cohesive force every this many steps, extrapolated linearly between (1 = every step, the exact scheme; leapfrog only; validated in docs/validation.md).", ">= 1", lambda v: v >= 1),
     # drop: the initial lattice
     Option("drop.nx", int, 50, "particles", "Lattice columns.", ">= 2", lambda v: v >= 2),
     Option("drop.ny", int, 50, "particles", "Lattice rows.", ">= 2", lambda v: v >= 2),
@@ -86,6 +98,7 @@ OPTIONS: list[Option] = [
     Option("equilibrate.damping_strong", float, 1.0, "1/time", "Velocity damping rate through the first collapse.", ">= 0", _nonneg),
     Option("equilibrate.t_strong", float, 10.0, "time", "Duration of the strong damping.", ">= 0", _nonneg),
     Option("equilibrate.damping_weak", float, 0.1, "1/time", "Velocity damping rate afterwards.", ">= 0", _nonneg),
+    Option("equilibrate.density", str, "normalised_summation", "-", "Density treatment while the lattice condenses. The normalised summation density is a function of the positions, so the equilibrium drop and its surface tension do not depend on the lattice's initial density field; the free run continues from its density with model.density (docs/validation.md).", choices=("normalised_summation", "summation", "continuity")),
     Option("equilibrate.kgc", bool, False, "-", "KGC while equilibrating (off: with the thermostat on, KGC feeds a slow shape instability; docs/validation.md)."),
     Option("equilibrate.dt", float, 0.0, "time", "Time step of the equilibration (0 = model.dt): a time-step study can start every run from one equilibrium drop.", ">= 0, below the stability limits", _nonneg),
     Option("equilibrate.shepard_every", int, -1, "steps", "Shepard filter period of the equilibration in steps (-1 = model.shepard_every, 0 = off): with equilibrate.dt, set it to keep the filter's interval in time, on which the drop depends (docs/validation.md).", ">= -1", lambda v: v >= -1),
@@ -181,6 +194,19 @@ def validate_config(cfg: dict) -> dict:
         raise ConfigError(f"'model.H' = {m['H']} is not allowed; it must be >= model.h = {m['h']}")
     if not m["kgc_none"] < m["kgc_full"]:
         raise ConfigError("'model.kgc_none' must be smaller than 'model.kgc_full'")
+    eq_shepard = out["equilibrate"]["shepard_every"]
+    for phase, density, checks in (
+            ("model.density", m["density"], (("model.shepard_every", m["shepard_every"]), ("model.delta", m["delta"]))),
+            ("equilibrate.density", out["equilibrate"]["density"],
+             (("equilibrate.shepard_every", m["shepard_every"] if eq_shepard < 0 else eq_shepard), ("model.delta", m["delta"])))):
+        if density == "continuity":
+            continue
+        for key, v in checks:
+            if v > 0:
+                raise ConfigError(f"'{key}' = {v} is not allowed with {phase} = {density!r}; the Shepard filter "
+                                  f"and density diffusion correct an evolved density (set {phase} = 'continuity')")
+    if not (m["shepard_full"] > m["shepard_none"] or m["shepard_full"] == m["shepard_none"] == 0):
+        raise ConfigError("'model.shepard_full' must be larger than 'model.shepard_none', or both 0")
     if m["scheme"] != "leapfrog":
         for key, k in (("model.cohesive_every", m["cohesive_every"]),
                        ("equilibrate.cohesive_every", out["equilibrate"]["cohesive_every"])):

@@ -59,10 +59,11 @@ def equilibration_dt(cfg) -> float:
 
 
 def equilibration_model(cfg) -> dict:
-    """The [model] section as the equilibration runs it: equilibrate.dt, equilibrate.shepard_every
-    and equilibrate.cohesive_every in place of the model's values where they are set."""
+    """The [model] section as the equilibration runs it: equilibrate.density, and equilibrate.dt,
+    equilibrate.shepard_every and equilibrate.cohesive_every in place of the model's values where
+    they are set."""
     eq, model = cfg["equilibrate"], cfg["model"]
-    return dict(model, dt=equilibration_dt(cfg),
+    return dict(model, dt=equilibration_dt(cfg), density=eq["density"],
                 shepard_every=model["shepard_every"] if eq["shepard_every"] < 0 else eq["shepard_every"],
                 cohesive_every=eq["cohesive_every"] or model["cohesive_every"])
 
@@ -199,14 +200,15 @@ def interior_pressures(drop, cfg, radius) -> dict:
     """Pressures of an equilibrium drop at rest, within experiment.interior_radius * radius of its centre:
 
     - interior_pressure: the mechanical (virial) pressure, analysis.virial_pressure, with the force
-      law that equilibrated the drop (equilibrate.kgc);
+      law that equilibrated the drop (equilibration_model, equilibrate.kgc);
     - interior_pressure_eos: the full vdW EOS p = rho k T / (1 - b rho) - a rho^2 at the SPH density,
       for comparison: it misses the discrete sums the particles feel, and its error is as large as
       the Laplace jump sigma / R.
     """
     cfg = validate_config(cfg)
     drop = drop.copy()
-    integ = Integrator(drop, **dict(integrator_kwargs(cfg), kgc=cfg["equilibrate"]["kgc"]))
+    integ = Integrator(drop, **dict(integrator_kwargs(dict(cfg, model=equilibration_model(cfg))),
+                                    kgc=cfg["equilibrate"]["kgc"]))
     inside = analysis.interior_mask(drop.positions, cfg["experiment"]["interior_radius"] * radius)
     p_vir = analysis.virial_pressure(drop.positions, drop.velocities, drop.mass, drop.density, integ.pair_virial(), inside)
     return {"interior_pressure": p_vir, "interior_pressure_eos": float(np.mean(integ.pressure()[inside]))}

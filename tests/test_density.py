@@ -1,0 +1,94 @@
+"""Density treatments (docs/physics.md section 4, docs/validation.md "Density treatment").
+
+The equilibrium drop must not depend on its initial density field, its surface tension must stay
+constant while it is held at rest, and a sheared drop with KGC must keep positive temperatures.
+"""
+
+import numpy as np
+import pytest
+
+import vdwdrop
+from vdwdrop import analysis
+
+
+def _held(n, t_end, report, **kw):
+    """The equilibration protocol of vdwdrop.equilibrate: P R (virial interior pressure times the
+    equivalent radius) at each report time."""
+    d = vdwdrop.Drop.lattice(n, n, spacing=0.75, temperature=0.2)
+    integ = vdwdrop.Integrator(d, thermostat=0.2, damping=1.0, **kw)
+    integ.run(2000)
+    integ.damping = 0.1
+    out = []
+    for t in report:
+        integ.run(int(round((t - integ.time) / integ.dt)))
+        c = d.positions.mean(axis=0)
+        r = np.linalg.norm(d.positions - c, axis=1)
+        R = np.sqrt(len(d) / (np.pi * d.density[r < 0.5 * np.sqrt(len(d) / (np.pi * 1.9))].mean()))
+        inside = r < 0.5 * R
+        p = analysis.virial_pressure(d.positions, d.velocities, d.mass, d.density, integ.pair_virial(), inside)
+        out.append(p * R)
+    return d, out
+
+
+@pytest.mark.slow
+def test_held_drop_surface_tension_is_steady_and_the_paper_filter_is_not():
+    # 20 x 20 (R = 8.2): the normalised summation density keeps sigma = P R within 1 % between
+    # t = 60 and 120; the paper-style Shepard filter on every particle inflates the surface and
+    # lowers it by more than 5 % over the same interval (docs/validation.md measures both at N = 900).
+    _, steady = _held(20, 120, (60, 120), density="normalised_summation")
+    assert abs(steady[1] / steady[0] - 1) < 0.01
+    assert 3.0 < steady[1] < 4.0
+    _, filtered = _held(20, 120, (60, 120), density="continuity", shepard_every=20)
+    assert filtered[1] / filtered[0] - 1 < -0.05
+
+
+@pytest.mark.parametrize("density", ["summation", "normalised_summation"])
+def test_summed_density_forgets_the_initial_field(density):
+    # The lattice started from its (unset) summation density and from the uniform m / d0^2 gives the
+    # same trajectory bit for bit: the density is a function of the positions.
+    a = vdwdrop.Drop.lattice(14, 14, spacing=0.75, temperature=0.2)
+    b = a.copy()
+    b.density[:] = 1 / 0.75**2
+    for d in (a, b):
+        vdwdrop.Integrator(d, thermostat=0.2, damping=1.0, density=density).run(300)
+    assert np.array_equal(a.positions, b.positions) and np.array_equal(a.density, b.density)
+    # the continuity density does remember it
+    c, e = vdwdrop.Drop.lattice(14, 14, spacing=0.75, temperature=0.2), None
+    e = c.copy()
+    e.density[:] = 1 / 0.75**2
+    for d in (c, e):
+        vdwdrop.Integrator(d, thermostat=0.2, damping=1.0, density="continuity").run(300)
+    assert np.abs(c.density - e.density).max() > 1e-3
+
+
+def test_normalised_summation_lifts_the_surface_deficit_in_part():
+    # On the lattice the plain sum nearly halves at a corner (truncated support: 0.93 of 1.82); the
+    # normalised sum lifts it (1.14), as its volume sum there is below 1, and leaves the bulk alone.
+    d = vdwdrop.Drop.lattice(16, 16, spacing=0.75, temperature=0.2)
+    plain, norm = d.copy(), d.copy()
+    vdwdrop.Integrator(plain, density="summation")
+    vdwdrop.Integrator(norm, density="normalised_summation")
+    corner = np.argmax(np.linalg.norm(d.positions - d.positions.mean(axis=0), axis=1))
+    centre = np.argmin(np.linalg.norm(d.positions - d.positions.mean(axis=0), axis=1))
+    assert plain.density[corner] < 0.6 * plain.density[centre]
+    assert norm.density[corner] > 1.2 * plain.density[corner]
+    assert norm.density[centre] == pytest.approx(plain.density[centre], rel=1e-3)
+
+
+@pytest.mark.slow
+def test_kgc_on_a_sheared_small_drop_keeps_positive_temperatures_and_energy():
+    # A 20 x 20 equilibrium drop (the default two-phase scheme) sheared to lambda = 4, KGC on, free
+    # for t = 20: no negative temperature, energy conserved (the core temperature at t = 150 of a
+    # 30 x 30 drop is in docs/validation.md).
+    d = vdwdrop.Drop.lattice(20, 20, spacing=0.75, temperature=0.2)
+    integ = vdwdrop.Integrator(d, thermostat=0.2, damping=1.0, density="normalised_summation")
+    integ.run(2000)
+    integ.damping = 0.1
+    integ.run(8000)
+    d.velocities[:] = 0
+    d.deform(4.0)
+    free = vdwdrop.Integrator(d, kgc=True)
+    e0 = free.energy()["total"]
+    free.run(4000)
+    assert d.temperature.min() > 0.15
+    assert abs(free.energy()["total"] / e0 - 1) < 1e-5
