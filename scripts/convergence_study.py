@@ -1,13 +1,12 @@
-"""Convergence of the lambda0 = 4, eta = 1 case (docs/validation.md, "Convergence"): period and damping
-at dt = 0.005 (the reference); at dt = 0.0025 from the same equilibrium drop (`--initial`), with the
-Shepard filter every 20 steps (so twice as often in time) and every 40 steps (the same interval in
-time); and at N = 10000 with the same physics (h, H, a, b, k, T0 and drop area; d0 0.75 -> 0.375,
-particle mass 1 -> 0.25, the settled threshold on kinetic energy per particle scaled with the mass).
+"""Convergence of the lambda0 = 4, eta = 1 case (docs/validation.md): period and damping at dt = 0.005
+(the reference); at dt = 0.0025 from the same equilibrium drop (`--initial`); and at N = 10000 with
+the same physics (h, H, a, b, k, T0 and drop area; d0 0.75 -> 0.375, particle mass 1 -> 0.25, the
+settled threshold on kinetic energy per particle scaled with the mass).
 With --study mts, the same comparison for multiple time stepping of the cohesive force
 (model.cohesive_every = 5, 10, 20, each from the reference's equilibrium drop), with two round-off
 controls (the exact scheme at Verlet skins 0.3 and 0.5). With --study dt, time steps of 0.01 and 0.02
-(Shepard filter and samples every 0.1 time units, as in the reference), alone and with the cohesive
-force every 0.05 time units.
+(samples every 0.1 time units, as in the reference), alone and with the cohesive force every 0.05
+time units.
 
     .venv/bin/python scripts/convergence_study.py OUTDIR [--study convergence|mts|dt] [--threads N]
                                                   [--reference RUN.h5] [--t-fit T] [--no-run]
@@ -31,7 +30,6 @@ from vdwdrop.sweep import _completed, _recorded_wall
 CASES = {  # name: (overrides, start from the reference's equilibrium drop)
     "reference": ([], False),
     "dt0.0025": (["model.dt=0.0025", "experiment.sample_every=40"], True),
-    "dt0.0025_shepard40": (["model.dt=0.0025", "model.shepard_every=40", "experiment.sample_every=40"], True),
     "n10000": (["drop.nx=100", "drop.ny=100", "drop.spacing=0.375", "drop.mass=0.25",
                 "equilibrate.kinetic_per_particle=5e-6"], False),
 }
@@ -40,11 +38,11 @@ MTS_CASES.update({f"cohesive_every{k}": ([f"model.cohesive_every={k}"], True) fo
 # Round-off controls: the exact scheme with other long-list skins, which change the lanes of its
 # vectorised cohesive sums and so the results at round-off: the spread a perturbation of 1e-16 grows to.
 MTS_CASES.update({f"skin{s}": ([f"model.skin={s}"], True) for s in (0.3, 0.5)})
-# Larger time steps, the Shepard filter and the samples every 0.1 time units as in the reference,
-# alone and with multiple time stepping of the cohesive force every 0.05 time units.
+# Larger time steps, the samples every 0.1 time units as in the reference, alone and with multiple
+# time stepping of the cohesive force every 0.05 time units.
 DT_CASES = {"reference": ([], False)}
 for dt, every in ((0.01, 10), (0.02, 5)):
-    base = [f"model.dt={dt}", f"model.shepard_every={every}", f"experiment.sample_every={every}"]
+    base = [f"model.dt={dt}", f"experiment.sample_every={every}"]
     DT_CASES[f"dt{dt}"] = (base, True)
 DT_CASES["dt0.01_cohesive5"] = (DT_CASES["dt0.01"][0] + ["model.cohesive_every=5"], True)
 DT_CASES["dt0.02_cohesive3"] = (DT_CASES["dt0.02"][0] + ["model.cohesive_every=3"], True)

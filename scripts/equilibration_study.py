@@ -1,5 +1,7 @@
 """How the 50 x 50 lattice condenses under the thermostat (T = 0.2) with damping 1 for t < 10 and
-`late` damping after, with and without KGC: kinetic energy, interior density, roundness over time.
+`late` damping after, with and without KGC, with the equilibration's density treatment
+(normalised summation, unless the variant sets `density`): kinetic energy, interior density,
+roundness over time.
 
     .venv/bin/python scripts/equilibration_study.py            # both variants, one after the other
     .venv/bin/python scripts/equilibration_study.py '{"kgc": true}' 0.1
@@ -16,7 +18,7 @@ from vdwdrop import analysis
 
 def study(kw, late=0.1, t_end=150.0, every=20.0):
     d = vdwdrop.Drop.lattice(50, 50)
-    integ = vdwdrop.Integrator(d, thermostat=0.2, damping=1.0, **kw)
+    integ = vdwdrop.Integrator(d, thermostat=0.2, damping=1.0, **dict({"density": "normalised_summation"}, **kw))
     rows = []
     while integ.time < t_end - 1e-9:
         if integ.time >= 10.0 - 1e-9:

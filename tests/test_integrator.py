@@ -39,17 +39,19 @@ def test_linear_momentum_conserved_with_every_term(drop_factory):
     assert np.abs(integ.momentum() - p0).max() < 1e-11
 
 
-def test_total_energy_drift_below_1e_4(drop_factory):
-    # Measured: relative drift 9.0e-7 after 2000 steps (dt = 0.005, every term on).
+@pytest.mark.parametrize("kw", [{}, {"kgc": True}])
+def test_total_energy_drift_within_ten_times_the_measured(drop_factory, kw):
+    # Measured: relative drift 6.3e-7 (defaults) and 5.1e-7 (KGC) after 2000 steps (dt = 0.005,
+    # every term on; scripts/energy_drift_study.py, docs/validation.md).
     d = drop_factory(30)
-    integ = vdwdrop.Integrator(d)
+    integ = vdwdrop.Integrator(d, **kw)
     e0 = integ.energy()
     integ.run(2000)
     e1 = integ.energy()
     assert e1["kinetic"] > 1.0  # the block really condenses and moves
     assert e1["thermal"] > e0["thermal"] * 1.2  # and heats
     drift = abs(e1["total"] - e0["total"]) / abs(e0["total"])
-    assert drift < 1e-4
+    assert drift < 6e-6
 
 
 def test_energy_drift_is_second_order_in_dt(drop_factory):

@@ -92,7 +92,7 @@ void export_Integrator(py::module_& m)
     py::class_<Integrator>(m, "Integrator", R"pbdoc(
 Advances a Drop with the modified SPH van der Waals model (physics.md sections 3-6).
 
-Parameters (reduced units; defaults are the paper's case)
+Parameters (reduced units; every default is Parameters' own, the same as `vdwdrop run`'s)
 ----------
 drop : Drop
 dt : float > 0, time step (0.005)
@@ -102,9 +102,17 @@ H : float >= h, cohesive smoothing length (2.7, support 2H)
 alpha, beta : vdW attraction ā >= 0 and excluded volume b̄ > 0 (2, 0.5)
 k, xi : Boltzmann constant per mass and degrees of freedom (1, 2)
 kappa, eta, zeta : heat conductivity, shear and bulk viscosity (5, 1, 0.1), >= 0
-kgc : kernel gradient correction on the short-range terms (True: the paper's scheme; the
-    experiment's configuration defaults to False by measurement, docs/validation.md)
-shepard_every : Shepard density filter period in steps, 0 = off (20)
+kgc : kernel gradient correction on the short-range terms (False, by measurement:
+    docs/validation.md; True: the paper's scheme)
+density : "continuity" (evolved by the continuity equation, the default), "summation"
+    (ρ_i = Σ_j m_j W_ij at every evaluation) or "normalised_summation" (that sum divided by
+    Σ_j (m_j/ρ_j) W_ij over those sums). An unset continuity density starts normalised.
+work : "own" (dε_i/dt work term with particle i's own stress, the default) or "symmetric"
+    (half of each pair's work to each particle); both conserve energy exactly
+shepard_every : Shepard density filter period in steps, 0 = off (0; continuity only)
+shepard_none, shepard_full : Shepard blend by the kernel's volume sum s_i: none for
+    s_i <= shepard_none, full for s_i >= shepard_full (both 0: filter everywhere)
+delta, delta_sound_speed : δ-SPH density diffusion δ h c0 (δ = 0: off; c0 = 12; continuity only)
 thermostat : None or a temperature > 0 held after every step (equilibration)
 damping : velocity damping rate >= 0, u ← u exp(−damping dt) each step (equilibration)
 scheme : "leapfrog" (kick-drift-kick) or "predictor_corrector" (Heun, two evaluations a step)
@@ -115,8 +123,7 @@ skin : skin of the long (2H) Verlet list (0.4); speed, and results at round-off 
 short_skin : None or the skin of the short (2h) Verlet list, in [0, skin] (None: min(0.2, skin));
     speed only, results do not depend on it
 cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force is summed every
-    this many steps and extrapolated linearly in between (leapfrog only; validated in
-    docs/validation.md)
+    this many steps and extrapolated linearly in between (leapfrog only)
 )pbdoc")
         .def(py::init([](Drop& drop, Real dt, const std::string& kernel, Real h, Real H, Real alpha, Real beta,
                          Real k, Real xi, Real kappa, Real eta, Real zeta, bool kgc, int shepard_every,

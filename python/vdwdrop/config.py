@@ -1,9 +1,12 @@
 """Run configuration: one table of every key, its type, default, unit, range and meaning.
 
 The same table validates configurations, fills defaults and generates ``docs/config.md``, so the
-documentation cannot drift from the code. Defaults are the paper's flagship case (hyperbolic
-kernel, lambda = 4, eta = 1, 2500 particles, to t = 400), except kernel gradient correction, which
-is off by measurement (docs/validation.md); ``--set model.kgc=true`` runs the paper's scheme.
+documentation cannot drift from the code. The [model] defaults are read from the C++ Parameters
+(``vdwdrop._core.default_parameters()``), so ``vdwdrop.Integrator(drop)``, ``vdwdrop run`` and
+vdwdrop-bench run one scheme. Defaults are the paper's flagship case (hyperbolic kernel,
+lambda = 4, eta = 1, 2500 particles, to t = 400) with the density treatment, the work pairing and
+kernel gradient correction (off) chosen by measurement (docs/validation.md); ``--set
+model.kgc=true`` adds the paper's correction.
 """
 
 from __future__ import annotations
@@ -72,7 +75,7 @@ OPTIONS: list[Option] = [
     Option("model.kappa", float, _MODEL["kappa"], "reduced", "Heat conductivity.", ">= 0", _nonneg),
     Option("model.eta", float, _MODEL["eta"], "reduced", "Shear viscosity (1: the paper's 'Re ~ 6'; 0.1: 'Re ~ 60').", ">= 0", _nonneg),
     Option("model.zeta", float, _MODEL["zeta"], "reduced", "Bulk viscosity.", ">= 0", _nonneg),
-    Option("model.kgc", bool, _MODEL["kgc"], "-", "Kernel gradient correction on the short-range terms (the paper's scheme; off by default: with it the free drop develops a spurious hot, then cold, dense core; docs/validation.md)."),
+    Option("model.kgc", bool, _MODEL["kgc"], "-", "Kernel gradient correction on the short-range terms (the paper's scheme; off by default: with it the small-amplitude period departs from linear theory by 8 %; docs/validation.md)."),
     Option("model.kgc_none", float, _MODEL["kgc_none"], "-", "KGC blend: no correction where the smaller eigenvalue of A_i is below this.", "in [0, kgc_full)", _nonneg),
     Option("model.kgc_full", float, _MODEL["kgc_full"], "-", "KGC blend: full correction where the smaller eigenvalue of A_i is above this.", "> kgc_none", _pos),
     Option("model.density", str, _MODEL["density"], "-", "Density treatment: the summation density sum_j m_j W_ij (a function of the positions), that sum normalised by the kernel's volume sum, or the continuity equation (paper eq. 13; remembers its initial field; see docs/physics.md and docs/validation.md).", choices=("summation", "normalised_summation", "continuity")),
@@ -99,10 +102,10 @@ OPTIONS: list[Option] = [
     Option("equilibrate.t_strong", float, 10.0, "time", "Duration of the strong damping.", ">= 0", _nonneg),
     Option("equilibrate.damping_weak", float, 0.1, "1/time", "Velocity damping rate afterwards.", ">= 0", _nonneg),
     Option("equilibrate.density", str, "normalised_summation", "-", "Density treatment while the lattice condenses. The normalised summation density is a function of the positions, so the equilibrium drop and its surface tension do not depend on the lattice's initial density field; the free run continues from its density with model.density (docs/validation.md).", choices=("normalised_summation", "summation", "continuity")),
-    Option("equilibrate.kgc", bool, False, "-", "KGC while equilibrating (off: with the thermostat on, KGC feeds a slow shape instability; docs/validation.md)."),
+    Option("equilibrate.kgc", bool, False, "-", "KGC while the lattice condenses (off by default, as model.kgc; docs/validation.md)."),
     Option("equilibrate.dt", float, 0.0, "time", "Time step of the equilibration (0 = model.dt): a time-step study can start every run from one equilibrium drop.", ">= 0, below the stability limits", _nonneg),
-    Option("equilibrate.shepard_every", int, -1, "steps", "Shepard filter period of the equilibration in steps (-1 = model.shepard_every, 0 = off): with equilibrate.dt, set it to keep the filter's interval in time, on which the drop depends (docs/validation.md).", ">= -1", lambda v: v >= -1),
-    Option("equilibrate.cohesive_every", int, 0, "steps", "Multiple time stepping of the equilibration (0 = model.cohesive_every, 1 = exact). With equilibrate.dt = 0.005 and equilibrate.shepard_every = 20, a fast configuration starts from the drop the defaults make.", ">= 0", lambda v: v >= 0),
+    Option("equilibrate.shepard_every", int, -1, "steps", "Shepard filter period of the equilibration in steps (-1 = model.shepard_every where equilibrate.density is continuity, off otherwise; 0 = off): with equilibrate.dt, set it to keep the filter's interval in time, on which the drop depends (docs/validation.md).", ">= -1", lambda v: v >= -1),
+    Option("equilibrate.cohesive_every", int, 0, "steps", "Multiple time stepping of the equilibration (0 = model.cohesive_every, 1 = exact). With equilibrate.dt = 0.005, a fast configuration starts from the drop the defaults make.", ">= 0", lambda v: v >= 0),
     Option("equilibrate.t_min", float, 50.0, "time", "Earliest time the settled test may stop equilibration.", ">= 0", _nonneg),
     Option("equilibrate.t_max", float, 300.0, "time", "Equilibration stops here even if not settled (with a warning).", "> 0", _pos),
     Option("equilibrate.check_every", float, 10.0, "time", "Interval between settled tests.", "> 0", _pos),
@@ -198,7 +201,7 @@ def validate_config(cfg: dict) -> dict:
     for phase, density, checks in (
             ("model.density", m["density"], (("model.shepard_every", m["shepard_every"]), ("model.delta", m["delta"]))),
             ("equilibrate.density", out["equilibrate"]["density"],
-             (("equilibrate.shepard_every", m["shepard_every"] if eq_shepard < 0 else eq_shepard), ("model.delta", m["delta"])))):
+             (("equilibrate.shepard_every", eq_shepard),))):
         if density == "continuity":
             continue
         for key, v in checks:

@@ -63,8 +63,10 @@ def equilibration_model(cfg) -> dict:
     equilibrate.shepard_every and equilibrate.cohesive_every in place of the model's values where
     they are set."""
     eq, model = cfg["equilibrate"], cfg["model"]
+    as_model = model["shepard_every"] if eq["density"] == "continuity" else 0
     return dict(model, dt=equilibration_dt(cfg), density=eq["density"],
-                shepard_every=model["shepard_every"] if eq["shepard_every"] < 0 else eq["shepard_every"],
+                shepard_every=as_model if eq["shepard_every"] < 0 else eq["shepard_every"],
+                delta=model["delta"] if eq["density"] == "continuity" else 0.0,
                 cohesive_every=eq["cohesive_every"] or model["cohesive_every"])
 
 
