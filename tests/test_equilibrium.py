@@ -16,6 +16,7 @@ def test_maxwell_construction_fixed_points():
         assert theory.vdw_pressure(rl, T) == pytest.approx(theory.vdw_pressure(rg, T), abs=1e-12)
         assert theory.chemical_potential(rl, T) == pytest.approx(theory.chemical_potential(rg, T), abs=1e-12)
         assert rg < rho_c < rl < 2.0
+    assert theory.coexistence(0.2)[0] == pytest.approx(1.894427, abs=1e-6)  # docs/physics.md section 9
     # low-T liquid branch of these parameters: rho_l ~ 1 + sqrt(1 - T)
     assert theory.coexistence(0.05)[0] == pytest.approx(1 + np.sqrt(0.95), rel=1e-6)
     # the two branches merge at the critical point
