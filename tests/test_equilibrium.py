@@ -56,7 +56,8 @@ def test_condensed_block_is_round_at_liquid_density():
     assert R == pytest.approx(20.5, rel=0.01)
     assert np.sqrt(2 * np.mean(r**2)) == pytest.approx(R, rel=0.03)
     # Laplace: the mechanical (virial) interior pressure is the jump sigma / R, with sigma near the
-    # held drops of docs/validation.md ("Density treatment": 3.38 at N = 900, 3.39 here at t = 80);
+    # held drops of docs/validation.md ("Density treatment": 3.38-3.39 at N = 900, 3.39-3.40 at
+    # N = 2500, and 3.37 for this drop settled in docs/paper);
     # the continuum mean-field value 3.9 is an upper estimate for the smoothed model.
     inside = r < 0.5 * R
     p_in = vdwdrop.analysis.virial_pressure(d.positions, d.velocities, d.mass, d.density, integ.pair_virial(), inside)
