@@ -112,7 +112,8 @@ Integrator::Integrator(Drop& drop, Parameters params)
     m_acoh = RowMatrixX2::Zero(n, 2);
     if (m_p.summation_density() || drop.density_unset()) {
         // The density treatment's own density; an unset continuity density starts from the
-        // normalised sum, which has no deficit at the free surface (docs/validation.md).
+        // normalised sum, which lifts the plain sum's deficit at the free surface in part
+        // (docs/physics.md section 4).
         update_verlet_list();
         pair_pass(PairPassMode());
         sum_density(m_p.density != "summation");
