@@ -45,6 +45,7 @@ def held_drop(args):
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     import vdwdrop
     from vdwdrop import analysis
+    from vdwdrop.experiment import interior_density_and_radius
 
     drop = vdwdrop.Drop.lattice(n, n, spacing=0.75, temperature=0.2)
     if start == "uniform":
@@ -65,7 +66,7 @@ def held_drop(args):
     integ.damping = extra["late_damping"]
     for t in report:
         integ.run(int(round((t - integ.time) / dt)))
-        rho_in, R = _interior(drop)
+        rho_in, R = interior_density_and_radius(drop)
         c = drop.positions.mean(axis=0)
         r = np.linalg.norm(drop.positions - c, axis=1)
         inside = r < 0.5 * R
@@ -134,18 +135,6 @@ def _summed(drop, density, h=1.35):
     raw = W @ m
     return raw if density == "summation" else raw / (W @ (m / raw))
 
-
-def _interior(drop, fraction=0.5):
-    from vdwdrop import analysis
-
-    rho = float(np.mean(drop.density))
-    M = float(drop.mass.sum())
-    for _ in range(3):
-        R = analysis.equivalent_radius(M, rho)
-        c = drop.positions.mean(axis=0)
-        mask = np.linalg.norm(drop.positions - c, axis=1) < fraction * R
-        rho = float(drop.density[mask].mean())
-    return rho, analysis.equivalent_radius(M, rho)
 
 
 def main():

@@ -9,9 +9,10 @@ import pytest
 
 import vdwdrop
 from vdwdrop import analysis
+from vdwdrop.experiment import interior_density_and_radius
 
 
-def _held(n, t_end, report, **kw):
+def _held(n, report, **kw):
     """The equilibration protocol of vdwdrop.equilibrate: P R (virial interior pressure times the
     equivalent radius) at each report time."""
     d = vdwdrop.Drop.lattice(n, n, spacing=0.75, temperature=0.2)
@@ -21,13 +22,11 @@ def _held(n, t_end, report, **kw):
     out = []
     for t in report:
         integ.run(int(round((t - integ.time) / integ.dt)))
-        c = d.positions.mean(axis=0)
-        r = np.linalg.norm(d.positions - c, axis=1)
-        R = np.sqrt(len(d) / (np.pi * d.density[r < 0.5 * np.sqrt(len(d) / (np.pi * 1.9))].mean()))
-        inside = r < 0.5 * R
+        _, R = interior_density_and_radius(d)
+        inside = analysis.interior_mask(d.positions, 0.5 * R)
         p = analysis.virial_pressure(d.positions, d.velocities, d.mass, d.density, integ.pair_virial(), inside)
         out.append(p * R)
-    return d, out
+    return out
 
 
 @pytest.mark.slow
@@ -35,10 +34,10 @@ def test_held_drop_surface_tension_is_steady_and_the_paper_filter_is_not():
     # 20 x 20 (R = 8.2): the normalised summation density keeps sigma = P R within 1 % between
     # t = 60 and 120; the paper-style Shepard filter on every particle inflates the surface and
     # lowers it by more than 5 % over the same interval (docs/validation.md measures both at N = 900).
-    _, steady = _held(20, 120, (60, 120), density="normalised_summation")
+    steady = _held(20, (60, 120), density="normalised_summation")
     assert abs(steady[1] / steady[0] - 1) < 0.01
     assert 3.0 < steady[1] < 4.0
-    _, filtered = _held(20, 120, (60, 120), density="continuity", shepard_every=20)
+    filtered = _held(20, (60, 120), density="continuity", shepard_every=20)
     assert filtered[1] / filtered[0] - 1 < -0.05
 
 
@@ -53,7 +52,7 @@ def test_summed_density_forgets_the_initial_field(density):
         vdwdrop.Integrator(d, thermostat=0.2, damping=1.0, density=density).run(300)
     assert np.array_equal(a.positions, b.positions) and np.array_equal(a.density, b.density)
     # the continuity density does remember it
-    c, e = vdwdrop.Drop.lattice(14, 14, spacing=0.75, temperature=0.2), None
+    c = vdwdrop.Drop.lattice(14, 14, spacing=0.75, temperature=0.2)
     e = c.copy()
     e.density[:] = 1 / 0.75**2
     for d in (c, e):

@@ -158,3 +158,15 @@ def test_cohesive_density_equals_direct_evaluation(kernel, uniform_mass, threads
     rho_h = integ.cohesive_density()
     assert np.allclose(rho_h, ref, rtol=1e-13, atol=0)
     assert integ.energy()["cohesive"] == pytest.approx(-integ.parameters["alpha"] * (m * ref).sum(), rel=1e-13)
+
+
+def test_density_diffusion_conserves_sum_of_volume_weighted_rates():
+    # delta-SPH adds D_i = delta h c0 sum_j 2 (rho_j - rho_i) F_ij V_j with F_ij = F_ji, so
+    # sum_i V_i D_i = 0 (it moves density between particles, conserving sum_i m_i ln rho_i).
+    d = _drop(10, 9, seed=3, uniform_mass=False)
+    off = vdwdrop.Integrator(d.copy(), kgc=True).derivatives()[1]
+    on = vdwdrop.Integrator(d.copy(), kgc=True, delta=0.1).derivatives()[1]
+    diffusion = on - off
+    V = d.mass / d.density
+    assert np.abs(diffusion).max() > 1e-2
+    assert abs(np.dot(V, diffusion)) < 1e-12 * np.abs(V * diffusion).sum()

@@ -116,7 +116,7 @@ Integrator::Integrator(Drop& drop, Parameters params)
         // (docs/physics.md section 4).
         update_verlet_list();
         pair_pass(PairPassMode());
-        sum_density(m_p.density != "summation");
+        sum_density(m_p.normalised_density());
     }
     for (Index i = 0; i < n; ++i) {
         if (drop.density()[i] >= m_inv_b) {
@@ -569,12 +569,13 @@ void Integrator::sum_density(bool normalised)
         m_V[static_cast<std::size_t>(i)] = m[i] / s;
     }
     if (!normalised) return;
-    VectorX raw = rho;
+    // rho_i / s_i, with rho_i = m_i / V_i recomputed rather than kept, would round differently.
+    m_raw_density = rho;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         Real s = m_V[static_cast<std::size_t>(i)] * w0;
         for (std::size_t q = short_first(i), e = short_end(i); q < e; q += kLanes) s += m_V[static_cast<std::size_t>(m_nb_j[q])] * m_nb_w[q];
-        rho[i] = raw[i] / s;
+        rho[i] = m_raw_density[i] / s;
     }
 }
 
@@ -667,7 +668,7 @@ void Integrator::evaluate(bool shepard, Index at_step, bool weights)
     m_times.pairs += clock.lap();
     if (summed || shepard) {
         if (summed)
-            sum_density(m_p.density == "normalised_summation");
+            sum_density(m_p.normalised_density());
         else
             shepard_filter();
         check_state("in the derivative evaluation");
@@ -746,7 +747,7 @@ void Integrator::step_predictor_corrector()
         // The summed density of the new positions (the next step's evaluation sums it again).
         update_verlet_list();
         pair_pass({false, true, false});
-        sum_density(m_p.density == "normalised_summation");
+        sum_density(m_p.normalised_density());
     }
     apply_controls();
     m_times.integration += clock.lap();

@@ -270,6 +270,7 @@ private:
     // Per-particle scratch of one evaluation.
     std::vector<Mat2> m_L, m_gradu, m_P;
     std::vector<Real> m_V;
+    VectorX m_raw_density; //!< plain sums of the normalised summation density (scratch)
     Derivatives m_d;
     RowMatrixX2 m_half_u; //!< leapfrog half-step fields
     VectorX m_half_rho, m_half_T;

@@ -68,6 +68,8 @@ struct Parameters {
     Real heat_capacity() const noexcept { return 0.5 * xi * k; }
     //! Is the density a function of the positions (a summation treatment)?
     bool summation_density() const noexcept { return density != "continuity"; }
+    //! Is a summed density normalised? (An unset continuity density starts normalised too.)
+    bool normalised_density() const noexcept { return density != "summation"; }
     //! The short list's skin in use.
     Real short_list_skin() const noexcept { return short_skin ? *short_skin : std::min(Real(0.2), skin); }
 
