@@ -5,17 +5,22 @@ add_library(vdwdrop_core STATIC
   vdwdrop/Drop.cc
   vdwdrop/Parameters.cc
   vdwdrop/Integrator.cc
-  vdwdrop/IntegratorRows.cc
+  vdwdrop/NeighbourLists.cc
+  vdwdrop/PairPass.cc
+  vdwdrop/DensityTreatment.cc
+  vdwdrop/ForcePass.cc
+  vdwdrop/TimeStepping.cc
+  vdwdrop/Observables.cc
   vdwdrop/Threads.cc
   vdwdrop/BuildInfo.cc
 )
-# The SIMD-lane row passes gather per-neighbour data (L_j, P_j, u_j, ...) into vectors: GCC 12's
+# The SIMD-lane row passes (density rows, force rows, cohesive density) gather per-neighbour data (L_j, P_j, u_j, ...) into vectors: GCC 12's
 # tuning for recent Intel cores emulates gathers with scalar loads, which the bench measured
 # slower there than the gather instructions (bench/README.md). Values are loaded exactly either way.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag("-mtune-ctrl=use_gather_4parts,use_gather" VDWDROP_HAS_TUNE_GATHER)
 if(VDWDROP_HAS_TUNE_GATHER)
-  set_source_files_properties(vdwdrop/IntegratorRows.cc PROPERTIES COMPILE_OPTIONS "-mtune-ctrl=use_gather_4parts,use_gather")
+  set_source_files_properties(vdwdrop/DensityTreatment.cc vdwdrop/ForcePass.cc vdwdrop/Observables.cc PROPERTIES COMPILE_OPTIONS "-mtune-ctrl=use_gather_4parts,use_gather")
 endif()
 target_include_directories(vdwdrop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vdwdrop_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

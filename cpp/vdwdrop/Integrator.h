@@ -161,10 +161,13 @@ public:
     Index short_list_rebuilds() const noexcept { return m_short_rebuilds; }
 
 private:
+    //! A Shepard filter inside an evaluation (predictor-corrector), and whether the pair pass
+    //! keeps W_ij for a filter after it (leapfrog).
+    enum class Filter : bool { Off, Before };
+    enum class Weights : bool { Discard, Keep };
     //! Derivatives of the current state, which is the state after step `at_step` of a continuous
     //! trajectory (the cohesive schedule of multiple time stepping depends on it).
-    //! weights: also W_ij (for a Shepard filter after it).
-    void evaluate(bool shepard, Index at_step, bool weights);
+    void evaluate(Index at_step, Filter filter = Filter::Off, Weights weights = Weights::Discard);
     //! Start a new trajectory: the next evaluation samples the cohesive force exactly.
     void reset_cohesive_history() noexcept;
     //! Multiple time stepping: record the exact m_acoh of a sampled step, or set m_acoh to the
@@ -226,26 +229,26 @@ private:
     CellList m_cells;
     // Verlet lists (sorted by j): long r < 2H + skin (CSR), short r < 2h + short_skin, and the
     // positions each was built at. The short list is sliced ELLPACK: rows in chunks of kLanes,
-    // slot s of row i at m_nb_chunk[i / kLanes] + s kLanes + i % kLanes, a chunk as long as its
+    // slot s of row i at m_short_chunk[i / kLanes] + s kLanes + i % kLanes, a chunk as long as its
     // longest row (padding slots hold j = i: x_ii = 0 and grad W = 0, so they add exact zeros to
-    // the lane sums; row-by-row loops visit only the row's m_nb_len[i] slots). The passes over it
+    // the lane sums; row-by-row loops visit only the row's m_short_len[i] slots). The passes over it
     // sum kLanes rows at once in SIMD lanes, each row's terms in its own slot order.
     static constexpr Index kLanes = 8;
     //! Slot 0 of short-list row i (slot s is kLanes * s further) and one past its last slot.
     std::size_t short_first(Index i) const noexcept
     {
-        return static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(i / kLanes)] + i % kLanes);
+        return static_cast<std::size_t>(m_short_chunk[static_cast<std::size_t>(i / kLanes)] + i % kLanes);
     }
     std::size_t short_end(Index i) const noexcept
     {
-        return short_first(i) + static_cast<std::size_t>(kLanes * m_nb_len[static_cast<std::size_t>(i)]);
+        return short_first(i) + static_cast<std::size_t>(kLanes * m_short_len[static_cast<std::size_t>(i)]);
     }
-    Index short_chunks() const noexcept { return static_cast<Index>(m_nb_chunk.size()) - 1; }
+    Index short_chunks() const noexcept { return static_cast<Index>(m_short_chunk.size()) - 1; }
     //! Slot 0 of chunk c, and its length in slots per row (its longest row's).
-    std::size_t chunk_base(Index c) const noexcept { return static_cast<std::size_t>(m_nb_chunk[static_cast<std::size_t>(c)]); }
+    std::size_t chunk_base(Index c) const noexcept { return static_cast<std::size_t>(m_short_chunk[static_cast<std::size_t>(c)]); }
     Index chunk_slots(Index c) const noexcept
     {
-        return (m_nb_chunk[static_cast<std::size_t>(c) + 1] - m_nb_chunk[static_cast<std::size_t>(c)]) / kLanes;
+        return (m_short_chunk[static_cast<std::size_t>(c) + 1] - m_short_chunk[static_cast<std::size_t>(c)]) / kLanes;
     }
     //! The particle of lane k of chunk c; lanes past the last particle read particle 0 (their
     //! slots hold j = 0 and they have no row).
@@ -253,22 +256,23 @@ private:
     {
         return c * kLanes + k < m_drop.size() ? c * kLanes + k : 0;
     }
-    std::vector<Index> m_vl_start, m_nb_chunk, m_nb_len;
-    std::vector<std::int32_t> m_vl_j, m_nb_j;
-    RowMatrixX2 m_vl_x, m_nb_x;
-    std::vector<unsigned char> m_nb_keep; //!< scratch of the short-list build
+    std::vector<Index> m_long_start, m_short_chunk, m_short_len;
+    std::vector<std::int32_t> m_long_j, m_short_j;
+    RowMatrixX2 m_long_x, m_short_x;
+    std::vector<unsigned char> m_short_keep; //!< scratch of the short-list build
     std::vector<std::vector<std::int32_t>> m_row_buffers; //!< per-thread scratch of the long-list build
     Index m_short_rebuilds = 0;
-    bool m_vl_valid = false;
+    bool m_long_valid = false;
     Index m_rebuilds = 0;
     // Short-range pair data on the short Verlet list's slots: x_ij, W_ij, grad_i W_ij, all exactly
     // zero for candidates at r >= 2h, so the passes over them need no branch.
-    std::vector<Real> m_nb_dx, m_nb_dy, m_nb_w, m_nb_gx, m_nb_gy;
+    std::vector<Real> m_short_dx, m_short_dy, m_short_w, m_short_gx, m_short_gy;
     RowMatrixX2 m_acoh; //!< cohesive acceleration of the last evaluation (summed or extrapolated)
     CohesiveHistory m_coh;
 
     // Per-particle scratch of one evaluation.
-    std::vector<Mat2> m_L, m_gradu, m_P;
+    std::vector<Mat2> m_L, m_gradu;
+    std::vector<Mat2> m_stress_rho2; //!< S_i / rho_i^2, the stress term of the momentum equation
     std::vector<Real> m_V;
     VectorX m_raw_density; //!< plain sums of the normalised summation density (scratch)
     Derivatives m_d;

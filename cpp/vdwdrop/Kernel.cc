@@ -10,7 +10,7 @@ namespace vdwdrop {
 namespace {
 constexpr Real pi = 3.14159265358979323846;
 
-Real normalisation(KernelType type, Real h)
+Real normalisation_of(KernelType type, Real h)
 {
     switch (type) {
     case KernelType::Hyperbolic: return 1.0 / (3.0 * pi * h * h);
@@ -29,7 +29,7 @@ Kernel::Kernel(KernelType type, Real h) : m_type(type), m_h(h)
         throw std::invalid_argument(msg.str());
     }
     m_inv_h = 1.0 / h;
-    m_alpha = normalisation(type, h);
+    m_alpha = normalisation_of(type, h);
 }
 
 Kernel::Kernel(const std::string& name, Real h) : Kernel(parse(name), h) { }

@@ -107,8 +107,8 @@ public:
         return 0;
     }
 
-    //! W = alpha f(r / h): alpha and 1/h for templated pair loops.
-    Real alpha() const noexcept { return m_alpha; }
+    //! W = alpha f(r / h): the normalisation alpha and 1/h for templated pair loops.
+    Real normalisation() const noexcept { return m_alpha; }
     Real inv_h() const noexcept { return m_inv_h; }
 
     //! Cut-off radius (2h): W and dW/dr vanish beyond it.

@@ -64,6 +64,10 @@ struct Parameters {
     //! extrapolated linearly in between (1 = every step, the exact scheme; leapfrog only).
     int cohesive_every = 1;
 
+    //! The repulsive part of the van der Waals pressure, rho k T / (1 - b rho) (physics.md section 3).
+    Real repulsive_pressure(Real rho, Real T) const noexcept { return rho * k * T / (1 - beta * rho); }
+    //! The full van der Waals pressure p = rho k T / (1 - b rho) - a rho^2.
+    Real vdw_pressure(Real rho, Real T) const noexcept { return repulsive_pressure(rho, T) - alpha * rho * rho; }
     //! Heat capacity per unit mass c = xi k / 2, so that eps = c T.
     Real heat_capacity() const noexcept { return 0.5 * xi * k; }
     //! Is the density a function of the positions (a summation treatment)?

@@ -1,0 +1,131 @@
+//! \file ForcePass.cc
+//! \brief The force pass: momentum, continuity, work and heat terms over the short list (physics.md section 3).
+#include "vdwdrop/Integrator.h"
+#include "vdwdrop/IntegratorDetail.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vdwdrop {
+
+using detail::mul_add;
+
+void Integrator::force_pass()
+{
+    const Index chunks = short_chunks();
+    const bool uniform_mass = masses_uniform(); // always, in the experiment
+#pragma omp parallel for schedule(static)
+    for (Index c = 0; c < chunks; ++c) {
+        if (m_p.delta > 0) {
+            if (m_p.kgc)
+                uniform_mass ? force_rows<true, true, true>(c) : force_rows<true, false, true>(c);
+            else
+                uniform_mass ? force_rows<false, true, true>(c) : force_rows<false, false, true>(c);
+        } else {
+            if (m_p.kgc)
+                uniform_mass ? force_rows<true, true, false>(c) : force_rows<true, false, false>(c);
+            else
+                uniform_mass ? force_rows<false, true, false>(c) : force_rows<false, false, false>(c);
+        }
+    }
+}
+
+template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::force_rows(Index c)
+{
+    const Index n = m_drop.size();
+    const Real* u = m_drop.velocities().data();
+    const Real* rho = m_drop.density().data();
+    const Real* T = m_drop.temperature().data();
+    const Real* m = m_drop.mass().data();
+    // L_j and P_j as four doubles each, column-major (Eigen's Matrix2d layout).
+    const Real* Lp = m_L.front().data();
+    const Real* Pp = m_stress_rho2.front().data();
+    const std::int32_t* nb_j = m_short_j.data();
+    const Real *nb_dx = m_short_dx.data(), *nb_dy = m_short_dy.data();
+    const Real *nb_gx = m_short_gx.data(), *nb_gy = m_short_gy.data();
+    const Real kappa2 = 2 * m_p.kappa;
+    const Real reg = m_p.heat_regulariser * m_p.h * m_p.h;
+    const Real inv_c = 1.0 / m_p.heat_capacity();
+    const Real diffusion = 2 * m_p.delta * m_p.h * m_p.delta_sound_speed;
+    const bool own_work = m_p.work == "own";
+    const Index i0 = c * kLanes;
+    const std::size_t base = chunk_base(c);
+    const Index slots = chunk_slots(c);
+    // One row per lane, each summed in its own slot order (padding slots add exact zeros: their
+    // x_ij, grad W and u_ij are zero, and the heat term's denominator is positive).
+    Real li[4][kLanes], pi[4][kLanes], uix[kLanes], uiy[kLanes], Ti[kLanes], rhoi[kLanes];
+    for (Index k = 0; k < kLanes; ++k) {
+        const Index i = lane_particle(c, k);
+        for (Index e = 0; e < 4; ++e) {
+            li[e][k] = Lp[4 * i + e];
+            pi[e][k] = Pp[4 * i + e];
+        }
+        uix[k] = u[2 * i];
+        uiy[k] = u[2 * i + 1];
+        Ti[k] = T[i];
+        rhoi[k] = rho[i];
+    }
+    Real ax[kLanes] = {}, ay[kLanes] = {}, de[kLanes] = {}, drho[kLanes] = {};
+    for (Index s = 0; s < slots; ++s) {
+        const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
+#pragma omp simd
+        for (Index k = 0; k < kLanes; ++k) {
+            const std::size_t q = row + static_cast<std::size_t>(k);
+            const std::int32_t j = nb_j[q];
+            const Real gx = nb_gx[q], gy = nb_gy[q];
+            // G_ij = (L_i + L_j)/2 grad_i W_ij keeps the pair force antisymmetric.
+            Real Gx = gx, Gy = gy;
+            if constexpr (Kgc) {
+                const Real l00 = 0.5 * (li[0][k] + Lp[4 * j]), l10 = 0.5 * (li[1][k] + Lp[4 * j + 1]);
+                const Real l01 = 0.5 * (li[2][k] + Lp[4 * j + 2]), l11 = 0.5 * (li[3][k] + Lp[4 * j + 3]);
+                Gx = mul_add(l00, gx, l01 * gy);
+                Gy = mul_add(l10, gx, l11 * gy);
+            }
+            const Real p00 = pi[0][k] + Pp[4 * j], p10 = pi[1][k] + Pp[4 * j + 1];
+            const Real p01 = pi[2][k] + Pp[4 * j + 2], p11 = pi[3][k] + Pp[4 * j + 3];
+            const Real PGx = mul_add(p00, Gx, p01 * Gy);
+            const Real PGy = mul_add(p10, Gx, p11 * Gy);
+            const Real mj = UniformMass ? m[0] : m[j];
+            const Real uxij = uix[k] - u[2 * j], uyij = uiy[k] - u[2 * j + 1];
+            // du_i/dt = sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) . G_ij
+            ax[k] = mul_add(mj, PGx, ax[k]);
+            ay[k] = mul_add(mj, PGy, ay[k]);
+            // drho_i/dt = sum_j m_j u_ij . G_ij
+            drho[k] = mul_add(mj, mul_add(uxij, Gx, uyij * Gy), drho[k]);
+            // deps_i/dt (work), own: -sum_j m_j S_i/rho_i^2 : (u_ij (x) G_ij) (= p_i/rho_i^2 drho_i/dt
+            // plus the viscous dissipation); symmetric: -1/2 sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) : (u_ij (x) G_ij).
+            // Both conserve the total energy exactly with the momentum equation's pair force.
+            const Real PiGx = mul_add(pi[0][k], Gx, pi[2][k] * Gy);
+            const Real PiGy = mul_add(pi[1][k], Gx, pi[3][k] * Gy);
+            const Real work = own_work ? mul_add(-mj, mul_add(uxij, PiGx, uyij * PiGy), de[k])
+                                       : mul_add(-(0.5 * mj), mul_add(uxij, PGx, uyij * PGy), de[k]);
+            // deps_i/dt (heat) = kappa sum_j 2 m_j (x_j - x_i).grad_i W_ij (T_j - T_i)
+            //                    / (rho_i rho_j (r^2 + 0.01 h^2))
+            const Real dx = nb_dx[q], dy = nb_dy[q];
+            const Real r2 = mul_add(dx, dx, dy * dy);
+            de[k] = work + kappa2 * mj * (-mul_add(dx, gx, dy * gy)) * (T[j] - Ti[k]) / (rhoi[k] * rho[j] * (r2 + reg));
+            // delta-SPH: drho_i/dt += delta h c0 sum_j 2 (rho_j - rho_i) (x_ji . grad_i W_ij) V_j / (r^2 + eps h^2)
+            if constexpr (Diffusion)
+                drho[k] += diffusion * (rho[j] - rhoi[k]) * (-mul_add(dx, gx, dy * gy)) * mj / (rho[j] * (r2 + reg));
+        }
+    }
+    for (Index k = 0; k < kLanes && i0 + k < n; ++k) {
+        const Index i = i0 + k;
+        m_d.acceleration(i, 0) = ax[k] + m_acoh(i, 0);
+        m_d.acceleration(i, 1) = ay[k] + m_acoh(i, 1);
+        m_d.temperature_rate[i] = de[k] * inv_c;
+        m_d.density_rate[i] = drho[k];
+    }
+}
+
+template void Integrator::force_rows<true, true, false>(Index);
+template void Integrator::force_rows<true, false, false>(Index);
+template void Integrator::force_rows<false, true, false>(Index);
+template void Integrator::force_rows<false, false, false>(Index);
+template void Integrator::force_rows<true, true, true>(Index);
+template void Integrator::force_rows<true, false, true>(Index);
+template void Integrator::force_rows<false, true, true>(Index);
+template void Integrator::force_rows<false, false, true>(Index);
+
+
+} // namespace vdwdrop
