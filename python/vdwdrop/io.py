@@ -15,8 +15,10 @@ Layout of ``RUN.h5`` (schema ``vdwdrop-run/1``)::
 from __future__ import annotations
 
 import datetime as _dt
+import io
 import json
 import os
+import re
 import subprocess
 
 import h5py
@@ -95,14 +97,68 @@ def _open_for_append(path):
         return h5py.File(path, "a", libver="latest")
 
 
+class _ZeroPaddedFile(io.RawIOBase):
+    """A file cut short, read as if it had its recorded size, the missing bytes zero. HDF5 then opens
+    it without its single-writer/multiple-reader mode, whose readers retry (for minutes) a metadata
+    read that fails its checksum; here such a read fails at once."""
+
+    def __init__(self, path, size):
+        self._file = open(path, "rb")
+        self._real = os.path.getsize(path)
+        self._size = size
+        self._pos = 0
+
+    def readable(self):
+        return True
+
+    def seekable(self):
+        return True
+
+    def seek(self, offset, whence=0):
+        self._pos = offset if whence == 0 else self._pos + offset if whence == 1 else self._size + offset
+        return self._pos
+
+    def tell(self):
+        return self._pos
+
+    def readinto(self, buffer):
+        n = min(len(buffer), max(0, self._size - self._pos))
+        got = 0
+        if self._pos < self._real:
+            self._file.seek(self._pos)
+            data = self._file.read(min(n, self._real - self._pos))
+            got = len(data)
+            buffer[:got] = data
+        buffer[got:n] = bytes(n - got)
+        self._pos += n
+        return n
+
+    def close(self):
+        self._file.close()
+        super().close()
+
+
 def _open_for_read(path):
+    """Open for reading: (file, (size, recorded size) if the file is cut short else None, the
+    padded file object to close after the file, or None)."""
     try:
-        return h5py.File(path, "r")
+        return h5py.File(path, "r"), None, None
     except FileNotFoundError:
         raise
     except OSError as first:
+        m = re.search(r"truncated file: eof = (\d+).*stored_eof = (\d+)", str(first))
+        if m:
+            cut = (int(m.group(1)), int(m.group(2)))
+            padded = _ZeroPaddedFile(path, cut[1])
+            try:
+                return h5py.File(padded, "r"), cut, padded
+            except (OSError, RuntimeError):
+                padded.close()
+                raise first from None
+        if "consistency flags" not in str(first) and "already open" not in str(first):
+            raise
         try:
-            return h5py.File(path, "r", swmr=True)  # a run file whose SWMR writer was killed
+            return h5py.File(path, "r", swmr=True), None, None  # a run file whose SWMR writer was killed
         except (OSError, RuntimeError):
             raise first from None
 
@@ -232,38 +288,198 @@ class RunWriter:
 
 
 class RunFile:
-    """Read access to a run file: ``config``, ``timeseries`` (dict of arrays), ``frames``, ``analysis``."""
+    """Read access to a run file: ``config``, ``timeseries`` (dict of arrays), ``frames``, ``analysis``.
 
-    def __init__(self, path):
+    A damaged file (cut short by an interrupted copy or a full disk, or overwritten in part) raises
+    :class:`RunFileError` naming the file, the parts that cannot be read and how much of the time
+    series and frames can still be read. With ``partial=True`` it opens instead with what can be read:
+    ``damage`` lists what cannot, ``salvage`` says what remains."""
+
+    def __init__(self, path, partial=False):
         self.path = os.fspath(path)
+        self.partial = partial
         try:
-            f = _open_for_read(self.path)
+            f, cut, padded = _open_for_read(self.path)
         except FileNotFoundError:
             raise RunFileError(f"{self.path}: no such file") from None
         except (OSError, RuntimeError) as err:
             raise RunFileError(f"{self.path}: not a readable HDF5 file (truncated or foreign?): {err}") from None
+        self.lost = {}
+        try:
+            self._read(f, cut)
+        finally:
+            f.close()
+            if padded is not None:
+                padded.close()
+
+    def _read(self, f, cut):
         with f:
-            schema = f.attrs.get("schema", None)
-            if isinstance(schema, bytes):
-                schema = schema.decode()
+            damage = []
+            self.attrs = {k: (v.decode() if isinstance(v, bytes) else v)
+                          for k, v in _read_attrs(f, None, damage, "file attribute").items()}
+            schema = self.attrs.get("schema", None)
             if schema != SCHEMA:
-                raise RunFileError(f"{self.path}: not a vdwdrop run file (schema {schema!r}, expected {SCHEMA!r})")
-            self.attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
+                what = "its schema attribute cannot be read: " + ", ".join(damage) if damage and schema is None else \
+                    f"schema {schema!r}, expected {SCHEMA!r}"
+                raise RunFileError(f"{self.path}: not a vdwdrop run file ({what})")
             try:
                 self.config = json.loads(self.attrs.get("config_json", "{}"))
-                self.timeseries = {k: f["timeseries"][k][()] for k in f["timeseries"]}
-                fr = f["frames"]
-                self.frames = {k: fr[k][()] for k in fr}
-                self.analysis = dict(f["analysis"].attrs) if "analysis" in f else {}
-                self.equilibrium = {k: f["equilibrium"][k][()] for k in f["equilibrium"]} if "equilibrium" in f else {}
-                self.equilibrium_info = dict(f["equilibrium"].attrs) if "equilibrium" in f else {}
-            except (KeyError, OSError) as err:
-                raise RunFileError(f"{self.path}: incomplete run file: {err}") from None
-        self.analysis = {k: (v.item() if hasattr(v, "item") else v) for k, v in self.analysis.items()}
+            except ValueError as err:
+                self.config = {}
+                damage.append(f"config_json ({err})")
+            if cut:
+                # Only what lies before the cut is read: beyond it the padded file reads zeros.
+                damage.insert(0, f"the file is cut short at {cut[0]} of {cut[1]} bytes ({100 * cut[0] / cut[1]:.0f} %)")
+                for group in ("timeseries", "frames", "equilibrium"):
+                    setattr(self, group, _read_group_before(f, group, cut[0], self.lost) if group in f else {})
+                self.equilibrium_info = _read_attrs(f, "equilibrium", damage) if "equilibrium" in f else {}
+                self.analysis = _read_attrs(f, "analysis", damage) if "analysis" in f else {}
+            else:
+                self.timeseries = _read_group(f, "timeseries", damage)
+                self.frames = _read_group(f, "frames", damage)
+                self.equilibrium = _read_group(f, "equilibrium", damage) if "equilibrium" in f else {}
+                self.equilibrium_info = _read_attrs(f, "equilibrium", damage) if "equilibrium" in f else {}
+                self.analysis = _read_attrs(f, "analysis", damage)
+            for group, (rows, of) in self.lost.items():
+                damage.append(f"{group} after {rows} of {of}" if of else f"{group} (its index lies beyond the cut)")
+            if not cut:
+                noted = " ".join(damage)
+                damage += [f"{g}/{k} (missing)" for g, keys in (("timeseries", TIMESERIES), ("frames", ["time", *FRAME_FIELDS]))
+                           for k in keys if k not in getattr(self, g) and f"{g}/{k}" not in noted]
+            self.analysis = {k: (v.item() if hasattr(v, "item") else v) for k, v in self.analysis.items()}
+        self.damage = damage
+        self.salvage = self._salvage() if damage else ""
+        if damage and not self.partial:
+            raise RunFileError(f"{self.path}: damaged run file (a copy cut short, a disk that filled, bytes "
+                               f"overwritten?): " + "; ".join(damage) + ". " + self.salvage
+                               + " (vdwdrop.io.RunFile(path, partial=True) reads it.)")
+
+    def _salvage(self) -> str:
+        """What of the time series and frames is still readable, in words."""
+        ts, fr = self.timeseries, self.frames
+        parts = []
+        n_ts = min((len(ts[k]) for k in TIMESERIES if k in ts), default=0)
+        if "time" in ts and n_ts > 0:
+            parts.append(f"{n_ts} samples of {sum(k in ts for k in TIMESERIES)} of the {len(TIMESERIES)} time series "
+                         f"(to t = {ts['time'][n_ts - 1]:.6g})")
+        else:
+            parts.append("no time series")
+        fields = ["time", *FRAME_FIELDS]
+        n_fr = min(len(fr[k]) for k in fields) if all(k in fr for k in fields) else 0
+        parts.append(f"{n_fr} whole frames (to t = {fr['time'][n_fr - 1]:.6g})" if n_fr else "no whole frame")
+        eq = "the equilibrium drop" if all(k in self.equilibrium for k in ("positions", "velocities", "density", "temperature")) \
+            else "no equilibrium drop"
+        return "Recoverable: " + ", ".join(parts) + f", {eq}."
 
     @property
     def n_frames(self) -> int:
         return len(self.frames.get("time", []))
+
+
+def _readable_prefix(ds):
+    """The longest readable leading part of a dataset along its first axis (bisection), or None."""
+    try:
+        return ds[()]
+    except Exception:
+        pass
+    try:
+        n = ds.shape[0] if ds.shape else 0
+    except Exception:
+        return None
+    lo, hi = 0, n  # ds[:lo] reads; ds[:hi + 1] does not
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        try:
+            ds[:mid]
+            lo = mid
+        except Exception:
+            hi = mid - 1
+    return ds[:lo] if lo > 0 else None
+
+
+def _read_group(f, name, damage):
+    """The datasets of group `name` as arrays; each unreadable one goes to `damage` with its error (and
+    a readable leading part, if any, into the result)."""
+    out = {}
+    try:
+        group = f[name]
+        keys = list(group)
+    except Exception as err:
+        damage.append(f"{name} ({err})")
+        return out
+    for k in keys:
+        try:
+            out[k] = group[k][()]
+        except Exception as err:
+            damage.append(f"{name}/{k} ({err})")
+            try:
+                part = _readable_prefix(group[k])
+            except Exception:
+                part = None
+            if part is not None and len(part):
+                out[k] = part
+    return out
+
+
+def _rows_before(ds, eof):
+    """Leading rows of `ds` stored wholly below byte `eof` of a file cut short."""
+    dsid = ds.id
+    if not ds.shape:
+        return 0
+    if ds.chunks is None:
+        off = dsid.get_offset()
+        return ds.shape[0] if off is not None and off + dsid.get_storage_size() <= eof else 0
+    inside = {}
+    for i in range(dsid.get_num_chunks()):
+        info = dsid.get_chunk_info(i)
+        inside[info.chunk_offset[0]] = info.byte_offset + info.size <= eof
+    rows = 0
+    while rows < ds.shape[0] and inside.get(rows, False):
+        rows += ds.chunks[0]
+    return min(rows, ds.shape[0])
+
+
+def _read_group_before(f, name, eof, lost):
+    """The leading parts of the datasets of group `name` that lie before the cut `eof`; the fewest
+    rows read and the most recorded go to lost[name] where something is missing."""
+    out = {}
+    try:
+        group = f[name]
+        keys = list(group)
+    except Exception:
+        lost[name] = (0, 0)
+        return out
+    for k in keys:
+        try:
+            ds = group[k]
+            total = ds.shape[0] if ds.shape else 0
+            rows = _rows_before(ds, eof)
+        except Exception:  # its chunk index lies beyond the cut
+            total, rows = 0, 0
+        if rows:
+            out[k] = ds[:rows]
+        if rows < total or total == 0:
+            was = lost.get(name, (rows, total))
+            lost[name] = (min(was[0], rows), max(was[1], total))
+    return out
+
+
+def _read_attrs(f, name, damage, label=None):
+    """The attributes of group `name` (None: the file's), one at a time, so that one unreadable
+    attribute (its bytes cut off) costs only itself; each failure goes to `damage`."""
+    out = {}
+    try:
+        attrs = (f if name is None else f[name]).attrs
+        keys = list(attrs.keys())
+    except Exception as err:
+        damage.append(f"{name or 'file'} attributes ({err})")
+        return out
+    for k in keys:
+        try:
+            out[k] = attrs[k]
+        except Exception as err:
+            damage.append(f"{label or name + ' attribute'} {k!r} ({err})")
+    return out
 
 
 def open_run(path) -> RunFile:
