@@ -1,11 +1,71 @@
 //! \file PairPass.cc
 //! \brief The pair pass: short-range pair data and the cohesive force (physics.md sections 2 and 5).
 #include "vdwdrop/Integrator.h"
+#include "vdwdrop/PairLanes.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace vdwdrop {
+
+namespace {
+#ifdef VDWDROP_PAIR_LANES
+//! Short-range pair data of one slot of a short-list chunk (its 8 rows in the 8 lanes): x_ij,
+//! grad_i W_ij = (x_ij / r) dW/dr and, with Weights, W_ij. Returns the lanes' pairs within 2h
+//! among the rows' real slots (`real` marks them).
+template <KernelType K, bool Weights>
+inline Index short_slot_lanes(const Real* x, const std::int32_t* j_of, lanes::V xi, lanes::V yi, lanes::Mask real,
+                              Real ws, Real gs, Real ihs, Real rs2, Real* dx_out, Real* dy_out, Real* w_out,
+                              Real* gx_out, Real* gy_out) noexcept
+{
+    using namespace lanes;
+    const __m256i j2 = _mm256_slli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(j_of)), 1);
+    const V dx = _mm512_sub_pd(xi, _mm512_i32gather_pd(j2, x, 8));
+    const V dy = _mm512_sub_pd(yi, _mm512_i32gather_pd(j2, x + 1, 8));
+    const V r2 = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
+    const V inv_r = inverse_sqrt(r2); // coincident particles exert no gradient
+    const V R = _mm512_mul_pd(_mm512_mul_pd(r2, inv_r), splat(ihs));
+    const V f = _mm512_mul_pd(_mm512_mul_pd(splat(gs), Shape<K>::df(R)), inv_r);
+    _mm512_storeu_pd(dx_out, dx);
+    _mm512_storeu_pd(dy_out, dy);
+    if constexpr (Weights) _mm512_storeu_pd(w_out, _mm512_mul_pd(splat(ws), Shape<K>::f(R)));
+    _mm512_storeu_pd(gx_out, _mm512_mul_pd(f, dx));
+    _mm512_storeu_pd(gy_out, _mm512_mul_pd(f, dy));
+    return __builtin_popcount(static_cast<unsigned>(real & _mm512_cmp_pd_mask(r2, splat(rs2), _CMP_LT_OQ)));
+}
+
+//! Cohesive sum of one long-list row, sum_j m_j dW^H/dr (x_ij / r), eight slots at a time (a
+//! masked tail), the lanes' partial sums added in a fixed tree. Adds the row's pairs within 2H
+//! to `pairs`.
+template <KernelType K, bool UniformMass>
+inline Vec2 cohesive_row_lanes(const Real* x, const Real* m, const std::int32_t* j_of, Index count, Real xs, Real ys,
+                               Real ihl, Real rl2, Index& pairs) noexcept
+{
+    using namespace lanes;
+    const V xi = splat(xs), yi = splat(ys);
+    V ax = _mm512_setzero_pd(), ay = _mm512_setzero_pd();
+    Index within = 0;
+    for (Index p = 0; p < count; p += 8) {
+        const Mask live = count - p >= 8 ? Mask(0xFF) : Mask((1u << (count - p)) - 1);
+        const __m256i j = _mm256_maskz_loadu_epi32(live, j_of + p);
+        const __m256i j2 = _mm256_slli_epi32(j, 1);
+        // Dead lanes read particle i itself: dx = dy = 0, so they add exact zeros.
+        const V dx = _mm512_sub_pd(xi, _mm512_mask_i32gather_pd(xi, live, j2, x, 8));
+        const V dy = _mm512_sub_pd(yi, _mm512_mask_i32gather_pd(yi, live, j2, x + 1, 8));
+        const V r2 = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
+        const V inv_r = inverse_sqrt(r2);
+        const V R = _mm512_mul_pd(_mm512_mul_pd(r2, inv_r), splat(ihl));
+        const V mj = UniformMass ? splat(m[0]) : _mm512_mask_i32gather_pd(splat(0), live, j, m, 8);
+        const V fl = _mm512_mul_pd(_mm512_mul_pd(mj, Shape<K>::df(R)), inv_r);
+        ax = _mm512_fmadd_pd(fl, dx, ax);
+        ay = _mm512_fmadd_pd(fl, dy, ay);
+        within += __builtin_popcount(static_cast<unsigned>(live & _mm512_cmp_pd_mask(r2, splat(rl2), _CMP_LT_OQ)));
+    }
+    pairs += within;
+    return Vec2(_mm512_reduce_add_pd(ax), _mm512_reduce_add_pd(ay));
+}
+#endif
+} // namespace
 
 void Integrator::pair_pass(PairPassMode mode)
 {
@@ -55,6 +115,19 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
             len[k] = i0 + k < n ? m_short_len[static_cast<std::size_t>(i)] : 0;
         }
         Index ns = 0;
+#ifdef VDWDROP_PAIR_LANES
+        const lanes::V xv = _mm512_loadu_pd(xi), yv = _mm512_loadu_pd(yi);
+        for (Index s = 0; s < slots; ++s) {
+            const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
+            lanes::Mask real = 0;
+            for (Index k = 0; k < kLanes; ++k) real |= lanes::Mask((s < len[k]) << k);
+            ns += mode.weights
+                      ? short_slot_lanes<K, true>(x, nb_j + row, xv, yv, real, ws, gs, ihs, rs2, nb_dx + row, nb_dy + row,
+                                                  nb_w + row, nb_gx + row, nb_gy + row)
+                      : short_slot_lanes<K, false>(x, nb_j + row, xv, yv, real, ws, gs, ihs, rs2, nb_dx + row, nb_dy + row,
+                                                   nb_w + row, nb_gx + row, nb_gy + row);
+        }
+#else
         // Two written-out loops (with and without W_ij) on purpose, as for the cohesive loops.
         // Each slot's data are a function of the pair alone, so their order does not matter.
         for (Index s = 0; s < slots; ++s) {
@@ -97,6 +170,7 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
                 }
             }
         }
+#endif
         // The chunk's pair data are in L1 now: its density terms cost no second sweep from memory.
         if (mode.density) density_rows(c);
         short_pairs += ns;
@@ -104,6 +178,11 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
         for (Index i = i0; i < i1; ++i) {
             const Real xs = x[2 * i], ys = x[2 * i + 1];
             const Index lb = m_long_start[static_cast<std::size_t>(i)], le = m_long_start[static_cast<std::size_t>(i) + 1];
+#ifdef VDWDROP_PAIR_LANES
+            const Vec2 a = uniform_mass ? cohesive_row_lanes<K, true>(x, m, vl_j + lb, le - lb, xs, ys, ihl, rl2, long_pairs)
+                                        : cohesive_row_lanes<K, false>(x, m, vl_j + lb, le - lb, xs, ys, ihl, rl2, long_pairs);
+            const Real ax = a.x(), ay = a.y();
+#else
             Real ax = 0, ay = 0;
             Index nl = 0;
             if (uniform_mass) {
@@ -135,9 +214,10 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
                     nl += r2 < rl2;
                 }
             }
+            long_pairs += nl;
+#endif
             m_acoh(i, 0) = gl * ax;
             m_acoh(i, 1) = gl * ay;
-            long_pairs += nl;
         }
     }
     m_short_pairs = short_pairs;

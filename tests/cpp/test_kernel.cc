@@ -1,6 +1,12 @@
 //! Kernel normalisation, first moment, derivative and continuity (physics.md section 9).
 #include "check.h"
 #include "vdwdrop/Kernel.h"
+#include "vdwdrop/PairLanes.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <random>
 
 #include <stdexcept>
 
@@ -9,19 +15,21 @@ using vdwdrop::Kernel;
 namespace {
 const char* all_kernels[] = {"hyperbolic", "cubic", "wendland_c2"};
 
-// Midpoint rule on a fine 2D grid covering the support.
-void moments(const Kernel& k, double& m0, double& mx)
+// Midpoint rule on a fine 2D grid covering the support, offset from the kernel's centre by
+// (0.37 d, 0.21 d) so that the grid has no symmetry that would cancel the first moment by itself.
+void moments(const Kernel& k, double& m0, double& mx, double& my)
 {
-    const int n = 801;
+    const int n = 802;
     const double L = k.support();
-    const double d = 2 * L / n;
-    m0 = mx = 0;
+    const double d = 2 * L / (n - 1);
+    m0 = mx = my = 0;
     for (int a = 0; a < n; ++a)
         for (int b = 0; b < n; ++b) {
-            const double x = -L + (a + 0.5) * d, y = -L + (b + 0.5) * d;
+            const double x = -L + (a + 0.37) * d, y = -L + (b + 0.21) * d;
             const double w = k.w(std::sqrt(x * x + y * y)) * d * d;
             m0 += w;
             mx += x * w;
+            my += y * w;
         }
 }
 } // namespace
@@ -31,10 +39,12 @@ TEST_CASE(kernel_integrates_to_one_with_zero_first_moment)
     for (const char* name : all_kernels)
         for (double h : {0.5, 1.35, 2.7}) {
             Kernel k(name, h);
-            double m0, mx;
-            moments(k, m0, mx);
-            CHECK_CLOSE(m0, 1.0, 1e-4);
-            CHECK_CLOSE(mx, 0.0, 1e-10);
+            double m0, mx, my;
+            moments(k, m0, mx, my);
+            // Measured: |m0 - 1| <= 6.2e-10, |first moment| / h <= 1.1e-11 (the hyperbolic kernel's cusp).
+            CHECK_CLOSE(m0, 1.0, 5e-9);
+            CHECK_CLOSE(mx / h, 0.0, 1e-10);
+            CHECK_CLOSE(my / h, 0.0, 1e-10);
         }
 }
 
@@ -84,5 +94,63 @@ TEST_CASE(bad_kernel_arguments_throw)
     CHECK(Kernel("cubic_spline", 1.0).name() == "cubic");
     CHECK(Kernel("hyperbolic", 1.5).support() == 3.0);
 }
+
+#ifdef VDWDROP_PAIR_LANES
+namespace {
+std::int64_t ulps_apart(double a, double b)
+{
+    std::int64_t ia, ib;
+    std::memcpy(&ia, &a, sizeof ia);
+    std::memcpy(&ib, &b, sizeof ib);
+    return ia > ib ? ia - ib : ib - ia;
+}
+} // namespace
+
+TEST_CASE(lane_inverse_sqrt_within_two_ulp)
+{
+    // The pair pass's 1/r (PairLanes.h) against the correctly rounded 1 / sqrt(s), over the range
+    // of squared pair distances and beyond; 0 for s = 0.
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> exponent(-12, 12);
+    std::int64_t worst = 0;
+    for (int n = 0; n < 200000; ++n) {
+        double s[8], y[8];
+        for (double& v : s) v = std::pow(10.0, exponent(rng));
+        _mm512_storeu_pd(y, vdwdrop::lanes::inverse_sqrt(_mm512_loadu_pd(s)));
+        for (int k = 0; k < 8; ++k) worst = std::max(worst, ulps_apart(y[k], 1 / std::sqrt(s[k])));
+    }
+    CHECK(worst <= 2);
+    double zero[8] = {}, y[8];
+    _mm512_storeu_pd(y, vdwdrop::lanes::inverse_sqrt(_mm512_loadu_pd(zero)));
+    CHECK(y[0] == 0.0 && y[7] == 0.0);
+}
+
+template <vdwdrop::KernelType K> void check_lane_shape()
+{
+    // The lanes' f(R) and f'(R) against KernelShape<K> (Kernel.h): the same polynomials with other
+    // roundings, so within a few ulp of the shape's scale (f(0) = 6, 1 or 1).
+    using vdwdrop::KernelShape;
+    double worst = 0;
+    for (double R0 = 0; R0 < 2.2; R0 += 8 * 1.37e-3) {
+        double R[8], f[8], df[8];
+        for (int k = 0; k < 8; ++k) R[k] = R0 + k * 1.37e-3;
+        _mm512_storeu_pd(f, vdwdrop::lanes::Shape<K>::f(_mm512_loadu_pd(R)));
+        _mm512_storeu_pd(df, vdwdrop::lanes::Shape<K>::df(_mm512_loadu_pd(R)));
+        for (int k = 0; k < 8; ++k) {
+            worst = std::max(worst, std::abs(f[k] - KernelShape<K>::f(R[k])));
+            worst = std::max(worst, std::abs(df[k] - KernelShape<K>::df(R[k])));
+            if (R[k] >= 2) CHECK(f[k] == 0.0 && df[k] == 0.0);
+        }
+    }
+    CHECK(worst < 1e-14);
+}
+
+TEST_CASE(lane_kernel_shapes_match_the_scalar_shapes)
+{
+    check_lane_shape<vdwdrop::KernelType::Hyperbolic>();
+    check_lane_shape<vdwdrop::KernelType::CubicSpline>();
+    check_lane_shape<vdwdrop::KernelType::WendlandC2>();
+}
+#endif
 
 TEST_MAIN()

@@ -1,0 +1,97 @@
+//! \file PairLanes.h
+//! \brief The pair pass's per-pair arithmetic on eight pairs at once with AVX-512 (PairPass.cc).
+/*! The pair pass needs r and 1/r for every pair. Where the target has AVX-512 (VDWDROP_PAIR_LANES),
+    1/r comes from the hardware's 14-bit reciprocal square root and two Newton steps, and
+    r = r^2 (1/r): multiply-adds in place of a square root and a division, which are the pass's
+    bottleneck otherwise (bench/README.md). The result is within 2 ulp of the correctly rounded
+    1/sqrt(r^2) (tests/cpp/test_kernel.cc), so the pass's results differ from the portable loops'
+    at round-off only; each pair's values are a function of the pair alone, so they do not depend
+    on the thread count. Elsewhere PairPass.cc uses the portable loops. */
+#pragma once
+
+#include "vdwdrop/Kernel.h"
+
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#define VDWDROP_PAIR_LANES 1
+#include <immintrin.h>
+
+namespace vdwdrop::lanes {
+
+using V = __m512d;
+using Mask = __mmask8;
+
+inline V splat(Real a) noexcept { return _mm512_set1_pd(a); }
+
+//! 1/sqrt(s) for s > 0, 0 for s = 0: y0 = rsqrt14(s) (relative error < 2^-14), one Newton step
+//! y <- y (3/2 - s y^2 / 2) (error < 6e-9), and a last step y <- y + y (1/2 - s y^2 / 2) that adds
+//! its small correction with one rounding.
+inline V inverse_sqrt(V s) noexcept
+{
+    const V half_s = _mm512_mul_pd(splat(0.5), s);
+    V y = _mm512_rsqrt14_pd(s);
+    y = _mm512_mul_pd(y, _mm512_fnmadd_pd(_mm512_mul_pd(half_s, y), y, splat(1.5)));
+    y = _mm512_fmadd_pd(y, _mm512_fnmadd_pd(_mm512_mul_pd(half_s, y), y, splat(0.5)), y);
+    return _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(s, _mm512_setzero_pd(), _CMP_GT_OQ), y);
+}
+
+//! The kernel shapes f(R) and f'(R) of KernelShape<K> (Kernel.h), zero for R >= 2.
+template <KernelType K> struct Shape;
+
+template <> struct Shape<KernelType::Hyperbolic> {
+    static V f(V R) noexcept
+    {
+        const V s = _mm512_sub_pd(splat(2), R);
+        const V inner = _mm512_fmadd_pd(_mm512_fmsub_pd(R, R, splat(6)), R, splat(6)); // (R^2 - 6) R + 6
+        const V outer = _mm512_mul_pd(_mm512_mul_pd(s, s), s);                          // (2 - R)^3
+        return select(R, inner, outer);
+    }
+    static V df(V R) noexcept
+    {
+        const V s = _mm512_sub_pd(splat(2), R);
+        const V inner = _mm512_fmsub_pd(_mm512_mul_pd(splat(3), R), R, splat(6)); // 3R^2 - 6
+        const V outer = _mm512_mul_pd(_mm512_mul_pd(splat(-3), s), s);           // -3 (2 - R)^2
+        return select(R, inner, outer);
+    }
+    //! inner for R < 1, outer for 1 <= R < 2, 0 beyond.
+    static V select(V R, V inner, V outer) noexcept
+    {
+        const V v = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(R, splat(1), _CMP_LT_OQ), outer, inner);
+        return _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(R, splat(2), _CMP_LT_OQ), v);
+    }
+};
+
+template <> struct Shape<KernelType::CubicSpline> {
+    static V f(V R) noexcept
+    {
+        const V s = _mm512_sub_pd(splat(2), R);
+        const V inner = _mm512_fmadd_pd(_mm512_mul_pd(R, R), _mm512_fmsub_pd(splat(0.75), R, splat(1.5)), splat(1)); // 1 + R^2 (0.75R - 1.5)
+        const V outer = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(splat(0.25), s), s), s);                           // 0.25 (2 - R)^3
+        return Shape<KernelType::Hyperbolic>::select(R, inner, outer);
+    }
+    static V df(V R) noexcept
+    {
+        const V s = _mm512_sub_pd(splat(2), R);
+        const V inner = _mm512_mul_pd(R, _mm512_fmsub_pd(splat(2.25), R, splat(3))); // R (2.25R - 3)
+        const V outer = _mm512_mul_pd(_mm512_mul_pd(splat(-0.75), s), s);            // -0.75 (2 - R)^2
+        return Shape<KernelType::Hyperbolic>::select(R, inner, outer);
+    }
+};
+
+template <> struct Shape<KernelType::WendlandC2> {
+    static V f(V R) noexcept
+    {
+        const V t = _mm512_fnmadd_pd(splat(0.5), R, splat(1)); // 1 - R/2
+        const V t2 = _mm512_mul_pd(t, t);
+        const V v = _mm512_mul_pd(_mm512_mul_pd(t2, t2), _mm512_fmadd_pd(splat(2), R, splat(1)));
+        return _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(R, splat(2), _CMP_LT_OQ), v);
+    }
+    static V df(V R) noexcept
+    {
+        const V t = _mm512_fnmadd_pd(splat(0.5), R, splat(1));
+        const V v = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(splat(-5), R), t), _mm512_mul_pd(t, t)); // -5R (1 - R/2)^3
+        return _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(R, splat(2), _CMP_LT_OQ), v);
+    }
+};
+
+} // namespace vdwdrop::lanes
+#endif
