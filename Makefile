@@ -6,11 +6,13 @@ PY := $(VENV)/bin/python
 JOBS ?= 2
 CPP_BUILD := build/cpp
 APT_PACKAGES := libeigen3-dev libhdf5-dev pkg-config g++ make
-PY_PACKAGES := numpy scipy h5py matplotlib tqdm pytest hypothesis pybind11 scikit-build-core cmake ninja distributed
+# The build tools (the package's own dependencies come from pyproject.toml), pinned by constraints.txt.
+BUILD_PACKAGES := pybind11 scikit-build-core cmake ninja
+CONSTRAINTS := constraints.txt
 
-.PHONY: demo test system venv install cpp bench ctest pytest clean
+.PHONY: demo test system venv install cpp bench ctest pytest fuzz constraints clean
 
-demo: install cpp
+demo: install
 	$(PY) -m vdwdrop run -o out
 
 test: install cpp ctest pytest
@@ -25,17 +27,18 @@ system:
 	fi; \
 	command -v ffmpeg >/dev/null || echo "note: ffmpeg not found; animations fall back to GIF (apt-get install ffmpeg for MP4)"
 
-$(VENV)/.stamp: Makefile
+$(VENV)/.stamp: Makefile $(CONSTRAINTS)
 	$(MAKE) system
 	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q $(PY_PACKAGES)
+	$(PY) -m pip install -q -c $(CONSTRAINTS) pip
+	$(PY) -m pip install -q -c $(CONSTRAINTS) $(BUILD_PACKAGES)
 	touch $@
 
 venv: $(VENV)/.stamp
 
+# The package with its dependencies and extras (pyproject.toml), at the tested versions.
 install: venv
-	$(PY) -m pip install -q --no-build-isolation .
+	$(PY) -m pip install -q -c $(CONSTRAINTS) --no-build-isolation ".[test,dask]"
 
 cpp: venv
 	$(VENV)/bin/cmake -S . -B $(CPP_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DVDWDROP_BUILD_PYTHON=OFF \
@@ -48,9 +51,25 @@ ctest: cpp
 pytest: install
 	VDWDROP_BENCH=$(abspath $(CPP_BUILD))/bench/vdwdrop-bench $(PY) -m pytest -q
 
+# The random-input tests with 2000 examples each (60 in `make test`).
+fuzz: install
+	$(PY) -m pytest -q tests/test_random_input.py --hypothesis-profile=fuzz
+
 bench: cpp
 	$(CPP_BUILD)/bench/vdwdrop-bench --threads 1
 	$(CPP_BUILD)/bench/vdwdrop-bench --threads 2
+
+# Refresh constraints.txt: the latest versions the unpinned dependencies resolve to, in a fresh venv.
+constraints:
+	rm -rf build/constraints-venv
+	$(PYTHON) -m venv build/constraints-venv
+	build/constraints-venv/bin/pip install -q --upgrade pip
+	build/constraints-venv/bin/pip install -q $(BUILD_PACKAGES)
+	build/constraints-venv/bin/pip install -q --no-build-isolation ".[test,dask]"
+	{ sed -n '1,2p' $(CONSTRAINTS); build/constraints-venv/bin/pip freeze --exclude vdwdrop | grep -v '@ file'; \
+	  build/constraints-venv/bin/pip list --format=freeze | grep '^pip=='; } > $(CONSTRAINTS).new
+	mv $(CONSTRAINTS).new $(CONSTRAINTS)
+	rm -rf build/constraints-venv
 
 clean:
 	rm -rf build out

@@ -80,16 +80,21 @@ def test_kgc_velocity_gradient_exact_for_linear_field(drop_factory):
     assert np.abs(plain[interior] - G).max() > 1e-3
 
 
-def test_bitwise_identical_for_one_and_two_threads(drop_factory):
+@pytest.mark.parametrize("kw", [{}, {"kgc": True, "density": "normalised_summation"}])
+def test_bitwise_identical_for_one_two_and_three_threads(drop_factory, kw):
+    # Three threads split the rows and chunks at other places than one or two (on any core count).
     results = []
-    for n in (1, 2):
+    for n in (1, 2, 3):
         vdwdrop.set_num_threads(n)
         d = drop_factory(16, jitter=0.02, seed=1)
-        integ = vdwdrop.Integrator(d)
+        d.deform(1.5)  # moving particles: the Verlet lists are rebuilt during the run
+        integ = vdwdrop.Integrator(d, **kw)
         integ.run(200)
+        assert integ.list_rebuilds > 1
         results.append((d.positions.copy(), d.velocities.copy(), d.density.copy(), d.temperature.copy()))
-    for a, b in zip(*results):
-        assert np.array_equal(a, b)
+    for other in results[1:]:
+        for a, b in zip(results[0], other):
+            assert np.array_equal(a, b)
 
 
 def test_chunked_runs_equal_one_run(drop_factory):

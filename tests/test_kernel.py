@@ -4,8 +4,10 @@ import numpy as np
 import pytest
 
 import vdwdrop
+from vdwdrop import analysis
 
 KERNELS = ["hyperbolic", "cubic", "wendland_c2"]
+CLUSTER_STEPS = 3000  # measured: cubic clustering index 0.40, hyperbolic 0
 
 
 def grid_moments(k, n=801):
@@ -67,3 +69,16 @@ def test_bad_kernel_arguments_raise_value_error():
         vdwdrop.Kernel("cubic", 0.0)
     with pytest.raises(ValueError, match="h must be"):
         vdwdrop.Kernel("cubic", -2.0)
+
+
+def test_cubic_kernel_clusters_in_a_dynamic_run_and_the_hyperbolic_does_not(drop_factory):
+    # The paper's Fig. 2: with the cubic spline, whose gradient vanishes at r = 0, particles pair up
+    # (the tensile instability) as the drop condenses; the hyperbolic kernel keeps them apart.
+    clustered = {}
+    for kernel in ("cubic", "hyperbolic"):
+        d = drop_factory(20, jitter=0.05, seed=4)
+        integ = vdwdrop.Integrator(d, kernel=kernel, thermostat=0.2, damping=0.2)
+        integ.run(CLUSTER_STEPS)
+        clustered[kernel] = analysis.clustering_index(d.positions)
+    assert clustered["hyperbolic"] == 0.0
+    assert clustered["cubic"] > 0.25

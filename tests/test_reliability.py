@@ -11,8 +11,6 @@ import time
 import h5py
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, example, given, settings
-from hypothesis import strategies as st
 
 import vdwdrop
 from vdwdrop import cli, config, io
@@ -91,6 +89,15 @@ def test_signal_ends_the_run_cleanly_with_a_checkpoint(tmp_path, sig, code):
     assert cli.main(["run", "-q", "--resume", str(out)]) == 0
     with h5py.File(out / "run.h5", "r") as f:
         assert f.attrs["status"] == "completed" and f["timeseries/time"][-1] == pytest.approx(60.0)
+    # The resumed run is bitwise the run that was never interrupted (same cached equilibrium drop).
+    whole = tmp_path / "whole"
+    assert cli.main(_cli_args(whole, tmp_path / "cache")[3:]) == 0
+    ts_a, fr_a = read_all(whole / "run.h5")
+    ts_b, fr_b = read_all(out / "run.h5")
+    for k in io.TIMESERIES:
+        assert np.array_equal(ts_a[k], ts_b[k]), k
+    for k in fr_a:
+        assert np.array_equal(fr_a[k], fr_b[k]), k
 
 
 def test_sigkill_leaves_a_readable_file_and_a_checkpoint_to_resume(tmp_path):
@@ -174,43 +181,3 @@ def test_full_disk_ends_the_run_with_a_clear_message_and_a_valid_checkpoint(tmp_
     assert "cannot write output" in proc.stderr
     ck = vdwdrop.checkpoint.load_checkpoint(out / "checkpoint.h5")
     assert ck["time"] > 0
-
-
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.dictionaries(
-    st.sampled_from([o.key for o in config.OPTIONS] + ["model.eat", "drop.n", "output"]),
-    st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**6, 10**6), st.booleans(),
-              st.text(max_size=8), st.lists(st.floats(-5, 500), max_size=3)),
-    max_size=4))
-@example({"model.alpha": 50000001.0})  # found by hypothesis: the Maxwell construction's spinodal search failed
-def test_random_configs_are_valid_or_a_config_error(entries):
-    raw = {}
-    for key, value in entries.items():
-        sec, _, name = key.partition(".")
-        raw.setdefault(sec, {})[name or "x"] = value
-    try:
-        cfg = config.validate_config(raw)
-    except config.ConfigError as err:
-        assert str(err)
-        return
-    assert cfg["model"]["dt"] > 0 and cfg["model"]["H"] >= cfg["model"]["h"]
-    json.dumps(cfg)
-
-
-@settings(max_examples=60, deadline=None)
-@given(st.integers(0, 6), st.integers(1, 3), st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=0, max_size=40),
-       st.one_of(st.floats(allow_nan=True), st.lists(st.floats(allow_nan=True), max_size=6)))
-def test_random_arrays_give_a_drop_or_a_value_error(n, cols, values, temperature):
-    arr = np.resize(np.asarray(values or [0.0], dtype=float), n * cols).reshape(n, cols)
-    try:
-        d = vdwdrop.Drop(arr, temperature=temperature)
-    except ValueError as err:
-        assert str(err)
-        return
-    assert np.all(np.isfinite(d.positions)) and np.all(d.temperature >= 0)
-    if len(d) > 0:
-        try:
-            integ = vdwdrop.Integrator(d)
-            integ.run(5)
-        except (ValueError, vdwdrop.NumericalError) as err:
-            assert str(err)

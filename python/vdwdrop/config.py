@@ -26,7 +26,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-__all__ = ["Option", "OPTIONS", "ConfigError", "default_config", "load_config", "apply_overrides",
+__all__ = ["Option", "OPTIONS", "ConfigError", "default_config", "load_config", "apply_overrides", "set_values",
            "validate_config", "to_toml", "config_markdown", "integrator_kwargs"]
 
 
@@ -250,19 +250,26 @@ def _parse_value(text: str):
         return text
 
 
+def set_values(cfg: dict, values: dict) -> dict:
+    """A copy of ``cfg`` with ``{"model.eta": 0.1, ...}`` set (values as TOML would give them)."""
+    cfg = copy.deepcopy(cfg)
+    for key, value in values.items():
+        if key not in _BY_KEY:
+            raise ConfigError(f"unknown key '{key}'{_suggest(key)}")
+        sec, name = key.split(".")
+        cfg.setdefault(sec, {})[name] = copy.deepcopy(value)
+    return cfg
+
+
 def apply_overrides(cfg: dict, overrides: list[str]) -> dict:
     """Apply ``key=value`` overrides (``model.eta=0.1``, ``experiment.shape_times=[0, 10]``)."""
-    cfg = copy.deepcopy(cfg)
+    values = {}
     for item in overrides:
         if "=" not in item:
             raise ConfigError(f"--set needs key=value, got {item!r}")
         key, text = item.split("=", 1)
-        key = key.strip()
-        if key not in _BY_KEY:
-            raise ConfigError(f"unknown key '{key}'{_suggest(key)}")
-        sec, name = key.split(".")
-        cfg.setdefault(sec, {})[name] = _parse_value(text.strip())
-    return cfg
+        values[key.strip()] = _parse_value(text.strip())
+    return set_values(cfg, values)
 
 
 def load_config(path=None, overrides=()) -> dict:

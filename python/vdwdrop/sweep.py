@@ -38,22 +38,12 @@ import traceback
 import h5py
 import numpy as np
 
-from .config import ConfigError, apply_overrides, load_config, tomllib, validate_config
+from .config import ConfigError, load_config, set_values, tomllib, validate_config
 
 __all__ = ["load_sweep", "expand_runs", "run_one", "run_sweep", "RESULT_KEYS"]
 
 RESULT_KEYS = ["period", "period_err", "damping", "damping_err", "amplitude", "amplitude_err", "reynolds",
                "reynolds_from_frequency", "sigma_from_frequency", "interior_density", "radius", "energy_drift"]
-
-
-def _toml_literal(v):
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, str):
-        return "'" + v.replace("'", "") + "'"
-    if isinstance(v, list):
-        return "[" + ", ".join(_toml_literal(x) for x in v) + "]"
-    return repr(v)
 
 
 def load_sweep(path) -> dict:
@@ -95,7 +85,7 @@ def expand_runs(grid: dict, runs: list) -> list:
 
 
 def make_config(base: dict, overrides: dict) -> dict:
-    return validate_config(apply_overrides(base, [f"{k}={_toml_literal(v)}" for k, v in overrides.items()]))
+    return validate_config(set_values(base, overrides))
 
 
 def run_id(overrides: dict) -> str:

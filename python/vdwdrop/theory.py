@@ -9,6 +9,7 @@ All in reduced units (m = 1, k = 1). The van der Waals fluid per unit mass (phys
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -43,6 +44,7 @@ def critical_point(alpha=2.0, beta=0.5, k=1.0):
     return 8.0 * alpha / (27.0 * beta * k), 1.0 / (3.0 * beta), alpha / (27.0 * beta**2)
 
 
+@functools.lru_cache(maxsize=64)
 def coexistence(T, alpha=2.0, beta=0.5, k=1.0):
     """Liquid and vapour densities at temperature T < T_c by Maxwell's equal-area construction.
 
