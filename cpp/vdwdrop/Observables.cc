@@ -2,6 +2,7 @@
 //! \brief Observables: energy, momenta, cohesive density, pressure, pair virial, method of planes (physics.md section 5).
 #include "vdwdrop/Integrator.h"
 #include "vdwdrop/IntegratorDetail.h"
+#include "vdwdrop/PairLanes.h"
 
 #include <cmath>
 
@@ -159,9 +160,64 @@ Real Integrator::angular_momentum() const
     return s;
 }
 
+#ifdef VDWDROP_PAIR_LANES
+namespace {
+//! sum_j m_j f(r_ij / H) over one long-list row, eight slots at a time with a masked tail (dead
+//! lanes read particle i itself and are masked out of the sum), the partial sums added in a fixed tree.
+template <KernelType K, bool UniformMass>
+Real cohesive_shape_sum(const Real* x, const Real* m, const std::int32_t* j_of, Index count, Real xs, Real ys, Real inv_h) noexcept
+{
+    using namespace lanes;
+    const V xi = splat(xs), yi = splat(ys);
+    V sum = _mm512_setzero_pd();
+    for (Index p = 0; p < count; p += 8) {
+        const Mask live = count - p >= 8 ? Mask(0xFF) : Mask((1u << (count - p)) - 1);
+        const __m256i j = _mm256_maskz_loadu_epi32(live, j_of + p);
+        const __m256i j2 = _mm256_slli_epi32(j, 1);
+        const V dx = _mm512_sub_pd(xi, _mm512_mask_i32gather_pd(xi, live, j2, x, 8));
+        const V dy = _mm512_sub_pd(yi, _mm512_mask_i32gather_pd(yi, live, j2, x + 1, 8));
+        const V R = _mm512_mul_pd(_mm512_sqrt_pd(_mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy))), splat(inv_h));
+        const V mj = UniformMass ? splat(m[0]) : _mm512_mask_i32gather_pd(splat(0), live, j, m, 8);
+        sum = _mm512_mask3_fmadd_pd(mj, Shape<K>::f(R), sum, live);
+    }
+    return _mm512_reduce_add_pd(sum);
+}
+} // namespace
+#endif
+
 void Integrator::cohesive_density_lanes(Real* rhoH) const
 {
     const bool uniform_mass = masses_uniform();
+#ifdef VDWDROP_PAIR_LANES
+    // rho^H_i = m_i W^H(0) + alpha_H sum_j m_j f(r_ij / H) over the long list (exact zeros beyond 2H).
+    const Real* x = m_drop.positions().data();
+    const Real* m = m_drop.mass().data();
+    const Real norm = m_kernel_long.normalisation(), inv_h = m_kernel_long.inv_h(), w0 = m_kernel_long.w(0);
+    const KernelType type = m_kernel_long.type();
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < m_drop.size(); ++i) {
+        const Index lb = m_long_start[static_cast<std::size_t>(i)], le = m_long_start[static_cast<std::size_t>(i) + 1];
+        const std::int32_t* j_of = m_long_j.data() + lb;
+        const Real xs = x[2 * i], ys = x[2 * i + 1];
+        Real s = 0;
+        switch (type) {
+        case KernelType::Hyperbolic:
+            s = uniform_mass ? cohesive_shape_sum<KernelType::Hyperbolic, true>(x, m, j_of, le - lb, xs, ys, inv_h)
+                             : cohesive_shape_sum<KernelType::Hyperbolic, false>(x, m, j_of, le - lb, xs, ys, inv_h);
+            break;
+        case KernelType::CubicSpline:
+            s = uniform_mass ? cohesive_shape_sum<KernelType::CubicSpline, true>(x, m, j_of, le - lb, xs, ys, inv_h)
+                             : cohesive_shape_sum<KernelType::CubicSpline, false>(x, m, j_of, le - lb, xs, ys, inv_h);
+            break;
+        case KernelType::WendlandC2:
+            s = uniform_mass ? cohesive_shape_sum<KernelType::WendlandC2, true>(x, m, j_of, le - lb, xs, ys, inv_h)
+                             : cohesive_shape_sum<KernelType::WendlandC2, false>(x, m, j_of, le - lb, xs, ys, inv_h);
+            break;
+        }
+        rhoH[i] = m[i] * w0 + norm * s;
+    }
+    return;
+#endif
     const Index chunks = (m_drop.size() + kLanes - 1) / kLanes;
 #pragma omp parallel for schedule(static)
     for (Index c = 0; c < chunks; ++c) {

@@ -16,6 +16,7 @@ from . import theory
 
 __all__ = [
     "centre_of_mass", "second_moments", "aspect_ratio_fixed", "aspect_ratio_principal", "aspect_ratios",
+    "aspect_ratio_from_moments",
     "equivalent_radius", "interior_mask", "roundness", "fit_oscillation", "damped_cosine",
     "surface_tension_laplace", "reynolds_number", "linear_theory", "nearest_neighbour_distances",
     "clustering_index", "laplace_fit",
@@ -55,13 +56,20 @@ def aspect_ratios(x, m=None, centre=None):
     return _fixed(I), _principal(I)
 
 
+def aspect_ratio_from_moments(I, kind="fixed"):
+    """The aspect ratio of second moments I (2 x 2): "fixed" sqrt(I_yy / I_xx) or "principal"
+    sqrt(I_max / I_min)."""
+    return _fixed(I) if kind == "fixed" else _principal(I)
+
+
 def _fixed(I):
     return math.sqrt(I[1, 1] / I[0, 0])
 
 
 def _principal(I):
-    ev = np.linalg.eigvalsh(I)
-    return math.sqrt(ev[1] / ev[0])
+    # eigenvalues of the symmetric 2 x 2 tensor: mean +- sqrt(((I_xx - I_yy) / 2)^2 + I_xy^2)
+    mean, half_gap = 0.5 * (I[0, 0] + I[1, 1]), math.hypot(0.5 * (I[0, 0] - I[1, 1]), I[0, 1])
+    return math.sqrt((mean + half_gap) / (mean - half_gap))
 
 
 def equivalent_radius(total_mass, density):

@@ -225,24 +225,26 @@ def with_interior_pressures(drop, cfg, info) -> dict:
 
 
 def sample(integ, drop, interior_radius) -> dict:
-    """One time-series sample (the names of vdwdrop.io.TIMESERIES)."""
+    """One time-series sample (the names of vdwdrop.io.TIMESERIES). Mass-weighted sums as matrix
+    products: a sample costs a fraction of a step (scripts/run_overhead.py)."""
     x, u, m = drop.positions, drop.velocities, drop.mass
-    c = analysis.centre_of_mass(x, m)
+    M = m.sum()
+    c = m @ x / M
     e = integ.energy()
-    p = (m[:, None] * u).sum(axis=0)
+    p = m @ u
     d = x - c
-    inside = np.linalg.norm(d, axis=1) < interior_radius
-    fixed, principal = analysis.aspect_ratios(x, m, c)
+    inside = np.einsum("ij,ij->i", d, d) < interior_radius * interior_radius
+    inertia = (d.T * m) @ d / M  # I_kl = sum m d_k d_l / sum m, as analysis.second_moments
     return {
         "time": integ.time, "step": integ.step_count,
-        "aspect_ratio_fixed": fixed,
-        "aspect_ratio_principal": principal,
+        "aspect_ratio_fixed": analysis.aspect_ratio_from_moments(inertia, "fixed"),
+        "aspect_ratio_principal": analysis.aspect_ratio_from_moments(inertia, "principal"),
         "com_x": c[0], "com_y": c[1],
         "kinetic": e["kinetic"], "thermal": e["thermal"], "cohesive": e["cohesive"], "total_energy": e["total"],
-        "temperature": float((m * drop.temperature).sum() / m.sum()),
+        "temperature": float(m @ drop.temperature / M),
         "interior_density": float(drop.density[inside].mean()) if inside.any() else math.nan,
         "momentum_x": p[0], "momentum_y": p[1],
-        "angular_momentum": float((m * (d[:, 0] * u[:, 1] - d[:, 1] * u[:, 0])).sum()),
+        "angular_momentum": float(m @ (d[:, 0] * u[:, 1] - d[:, 1] * u[:, 0])),
     }
 
 

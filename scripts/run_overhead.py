@@ -1,0 +1,54 @@
+"""Share of a default run's free-oscillation wall time that goes to anything but the steps.
+
+    .venv/bin/python scripts/run_overhead.py [--t-end 50] [--threads 1]
+
+Starts from the equilibrium drop of the default configuration (cached, or equilibrated once), shears
+it, and times the same free run twice from the same state: as `vdwdrop run` does it (time-series
+samples every experiment.sample_every steps, frames every experiment.frame_every, checkpoints every
+output.checkpoint_every, all written to a run file) and as bare Integrator.run calls over the same
+steps. Prints both wall times and the overhead share; best of --repetitions each.
+"""
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+import vdwdrop
+from vdwdrop import config
+from vdwdrop.experiment import equilibrate, oscillate
+from vdwdrop.io import RunWriter
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--t-end", type=float, default=50.0)
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--repetitions", type=int, default=2)
+    args = ap.parse_args()
+    vdwdrop.set_num_threads(args.threads)
+    cfg = config.load_config(None, [f"experiment.t_end={args.t_end}", "output.plots=false"])
+    eq, _ = equilibrate(cfg, progress=False)
+    full, bare = [], []
+    for _ in range(args.repetitions):
+        with tempfile.TemporaryDirectory() as tmp:
+            drop = eq.copy()
+            drop.deform(cfg["experiment"]["aspect_ratio"])
+            with RunWriter(Path(tmp) / "run.h5", config.to_toml(cfg), cfg, len(drop)) as w:
+                t0 = time.perf_counter()
+                res = oscillate(drop, cfg, writer=w, checkpoint_path=Path(tmp) / "checkpoint.h5")
+                full.append(time.perf_counter() - t0)
+            steps = res.integrator.step_count
+        drop = eq.copy()
+        drop.deform(cfg["experiment"]["aspect_ratio"])
+        integ = vdwdrop.Integrator(drop, **config.integrator_kwargs(cfg))
+        t0 = time.perf_counter()
+        integ.run(steps)
+        bare.append(time.perf_counter() - t0)
+    f, b = min(full), min(bare)
+    print(f"{steps} steps, {len(eq)} particles, {args.threads} thread(s): as a run {f:.2f} s, bare steps {b:.2f} s, "
+          f"overhead {100 * (f - b) / f:.1f} % of the run")
+
+
+if __name__ == "__main__":
+    main()
