@@ -22,6 +22,11 @@ check_cxx_compiler_flag("-mtune-ctrl=use_gather_4parts,use_gather" VDWDROP_HAS_T
 if(VDWDROP_HAS_TUNE_GATHER)
   set_source_files_properties(vdwdrop/DensityTreatment.cc vdwdrop/ForcePass.cc vdwdrop/Observables.cc PROPERTIES COMPILE_OPTIONS "-mtune-ctrl=use_gather_4parts,use_gather")
 endif()
+# GCC 12 warns that its own AVX-512 intrinsics (rsqrt14, extract) read an undefined register,
+# a false positive that GCC 13 no longer reports, in the files that use the pair lanes.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set_property(SOURCE vdwdrop/PairPass.cc vdwdrop/Observables.cc APPEND PROPERTY COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-uninitialized")
+endif()
 target_include_directories(vdwdrop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vdwdrop_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_compile_definitions(vdwdrop_core PRIVATE

@@ -81,8 +81,10 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
                 Gx = mul_add(l00, gx, l01 * gy);
                 Gy = mul_add(l10, gx, l11 * gy);
             }
+            // S/rho^2 is symmetric bit for bit (tau = eta (J + J^T) + iso I), so P_01 = P_10: one
+            // gather fewer per slot.
             const Real p00 = pi[0][k] + Pp[4 * j], p10 = pi[1][k] + Pp[4 * j + 1];
-            const Real p01 = pi[2][k] + Pp[4 * j + 2], p11 = pi[3][k] + Pp[4 * j + 3];
+            const Real p01 = p10, p11 = pi[3][k] + Pp[4 * j + 3];
             const Real PGx = mul_add(p00, Gx, p01 * Gy);
             const Real PGy = mul_add(p10, Gx, p11 * Gy);
             const Real mj = UniformMass ? m[0] : m[j];

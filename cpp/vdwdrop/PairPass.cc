@@ -10,27 +10,53 @@ namespace vdwdrop {
 
 namespace {
 #ifdef VDWDROP_PAIR_LANES
+//! The density/correction sums of a chunk's eight rows (DensityTreatment.cc, density_rows):
+//! A_i = sum_j V_j grad_i W_ij (x) x_ji and B_i = sum_j V_j u_ji (x) grad_i W_ij.
+struct RowSums {
+    lanes::V a00, a01, a10, a11, b00, b01, b10, b11;
+};
+
 //! Short-range pair data of one slot of a short-list chunk (its 8 rows in the 8 lanes): x_ij,
-//! grad_i W_ij = (x_ij / r) dW/dr and, with Weights, W_ij. Returns the lanes' pairs within 2h
-//! among the rows' real slots (`real` marks them).
-template <KernelType K, bool Weights>
+//! grad_i W_ij = (x_ij / r) dW/dr and, with Weights, W_ij. With Density, adds the slot to the rows'
+//! A_i and B_i with the operations of density_rows, in its slot order (the same bits). Returns the
+//! lanes' pairs within 2h among the rows' real slots (`real` marks them).
+template <KernelType K, bool Weights, bool Density>
 inline Index short_slot_lanes(const Real* x, const std::int32_t* j_of, lanes::V xi, lanes::V yi, lanes::Mask real,
                               Real ws, Real gs, Real ihs, Real rs2, Real* dx_out, Real* dy_out, Real* w_out,
-                              Real* gx_out, Real* gy_out) noexcept
+                              Real* gx_out, Real* gy_out, const Real* V_of, const Real* u, lanes::V uix,
+                              lanes::V uiy, RowSums& sums) noexcept
 {
     using namespace lanes;
-    const __m256i j2 = _mm256_slli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(j_of)), 1);
-    const V dx = _mm512_sub_pd(xi, _mm512_i32gather_pd(j2, x, 8));
-    const V dy = _mm512_sub_pd(yi, _mm512_i32gather_pd(j2, x + 1, 8));
+    const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j_of));
+    const __m256i j2 = _mm256_slli_epi32(j, 1);
+    const V dx = _mm512_sub_pd(xi, _mm512_mask_i32gather_pd(_mm512_setzero_pd(), Mask(0xFF), j2, x, 8));
+    const V dy = _mm512_sub_pd(yi, _mm512_mask_i32gather_pd(_mm512_setzero_pd(), Mask(0xFF), j2, x + 1, 8));
     const V r2 = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
     const V inv_r = inverse_sqrt(r2); // coincident particles exert no gradient
     const V R = _mm512_mul_pd(_mm512_mul_pd(r2, inv_r), splat(ihs));
     const V f = _mm512_mul_pd(_mm512_mul_pd(splat(gs), Shape<K>::df(R)), inv_r);
+    const V gx = _mm512_mul_pd(f, dx), gy = _mm512_mul_pd(f, dy);
     _mm512_storeu_pd(dx_out, dx);
     _mm512_storeu_pd(dy_out, dy);
     if constexpr (Weights) _mm512_storeu_pd(w_out, _mm512_mul_pd(splat(ws), Shape<K>::f(R)));
-    _mm512_storeu_pd(gx_out, _mm512_mul_pd(f, dx));
-    _mm512_storeu_pd(gy_out, _mm512_mul_pd(f, dy));
+    _mm512_storeu_pd(gx_out, gx);
+    _mm512_storeu_pd(gy_out, gy);
+    if constexpr (Density) {
+        const V Vj = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), Mask(0xFF), j, V_of, 8);
+        const V xjx = _mm512_xor_pd(dx, splat(-0.0)), xjy = _mm512_xor_pd(dy, splat(-0.0));
+        const V Vgx = _mm512_mul_pd(Vj, gx), Vgy = _mm512_mul_pd(Vj, gy);
+        sums.a00 = _mm512_fmadd_pd(Vgx, xjx, sums.a00);
+        sums.a01 = _mm512_fmadd_pd(Vgx, xjy, sums.a01);
+        sums.a10 = _mm512_fmadd_pd(Vgy, xjx, sums.a10);
+        sums.a11 = _mm512_fmadd_pd(Vgy, xjy, sums.a11);
+        const V ujx = _mm512_sub_pd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), Mask(0xFF), j2, u, 8), uix);
+        const V ujy = _mm512_sub_pd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), Mask(0xFF), j2, u + 1, 8), uiy);
+        const V Vux = _mm512_mul_pd(Vj, ujx), Vuy = _mm512_mul_pd(Vj, ujy);
+        sums.b00 = _mm512_fmadd_pd(Vux, gx, sums.b00);
+        sums.b01 = _mm512_fmadd_pd(Vux, gy, sums.b01);
+        sums.b10 = _mm512_fmadd_pd(Vuy, gx, sums.b10);
+        sums.b11 = _mm512_fmadd_pd(Vuy, gy, sums.b11);
+    }
     return __builtin_popcount(static_cast<unsigned>(real & _mm512_cmp_pd_mask(r2, splat(rs2), _CMP_LT_OQ)));
 }
 
@@ -82,7 +108,7 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
     // the cohesive acceleration du_i/dt = 2 a sum_j m_j grad_i W^H_ij over r < 2H on the long one
     // (plain gradient, physics.md section 5). Branch-free: candidates beyond a support give exact
     // zeros, so the sums equal those over the exact neighbour sets.
-    using Shape = KernelShape<K>;
+    [[maybe_unused]] typedef KernelShape<K> Shape;
     const Real* x = m_drop.positions().data();
     const Real* m = m_drop.mass().data();
     const Index n = m_drop.size();
@@ -95,7 +121,7 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
     const std::int32_t* nb_j = m_short_j.data();
     Real *nb_dx = m_short_dx.data(), *nb_dy = m_short_dy.data(), *nb_w = m_short_w.data();
     Real *nb_gx = m_short_gx.data(), *nb_gy = m_short_gy.data();
-    const Real m0 = m[0];
+    [[maybe_unused]] const Real m0 = m[0];
     const bool uniform_mass = masses_uniform();
     const bool cohesive = mode.cohesive;
     if (mode.density) compute_volumes();
@@ -117,15 +143,50 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
         Index ns = 0;
 #ifdef VDWDROP_PAIR_LANES
         const lanes::V xv = _mm512_loadu_pd(xi), yv = _mm512_loadu_pd(yi);
+        const Real* u = m_drop.velocities().data();
+        const Real* V_of = m_V.data();
+        lanes::V uix = _mm512_setzero_pd(), uiy = uix;
+        if (mode.density) {
+            Real ux[kLanes], uy[kLanes];
+            for (Index k = 0; k < kLanes; ++k) {
+                const Index i = lane_particle(c, k);
+                ux[k] = u[2 * i];
+                uy[k] = u[2 * i + 1];
+            }
+            uix = _mm512_loadu_pd(ux);
+            uiy = _mm512_loadu_pd(uy);
+        }
+        const lanes::V zero = _mm512_setzero_pd();
+        RowSums sums{zero, zero, zero, zero, zero, zero, zero, zero};
         for (Index s = 0; s < slots; ++s) {
             const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
             lanes::Mask real = 0;
             for (Index k = 0; k < kLanes; ++k) real |= lanes::Mask((s < len[k]) << k);
-            ns += mode.weights
-                      ? short_slot_lanes<K, true>(x, nb_j + row, xv, yv, real, ws, gs, ihs, rs2, nb_dx + row, nb_dy + row,
-                                                  nb_w + row, nb_gx + row, nb_gy + row)
-                      : short_slot_lanes<K, false>(x, nb_j + row, xv, yv, real, ws, gs, ihs, rs2, nb_dx + row, nb_dy + row,
-                                                   nb_w + row, nb_gx + row, nb_gy + row);
+            Real *dxo = nb_dx + row, *dyo = nb_dy + row, *wo = nb_w + row, *gxo = nb_gx + row, *gyo = nb_gy + row;
+            const std::int32_t* js = nb_j + row;
+            if (mode.density)
+                ns += mode.weights ? short_slot_lanes<K, true, true>(x, js, xv, yv, real, ws, gs, ihs, rs2, dxo, dyo, wo, gxo, gyo, V_of, u, uix, uiy, sums)
+                                   : short_slot_lanes<K, false, true>(x, js, xv, yv, real, ws, gs, ihs, rs2, dxo, dyo, wo, gxo, gyo, V_of, u, uix, uiy, sums);
+            else
+                ns += mode.weights ? short_slot_lanes<K, true, false>(x, js, xv, yv, real, ws, gs, ihs, rs2, dxo, dyo, wo, gxo, gyo, V_of, u, uix, uiy, sums)
+                                   : short_slot_lanes<K, false, false>(x, js, xv, yv, real, ws, gs, ihs, rs2, dxo, dyo, wo, gxo, gyo, V_of, u, uix, uiy, sums);
+        }
+        if (mode.density) {
+            alignas(64) Real a[4][kLanes], b[4][kLanes];
+            _mm512_store_pd(a[0], sums.a00);
+            _mm512_store_pd(a[1], sums.a01);
+            _mm512_store_pd(a[2], sums.a10);
+            _mm512_store_pd(a[3], sums.a11);
+            _mm512_store_pd(b[0], sums.b00);
+            _mm512_store_pd(b[1], sums.b01);
+            _mm512_store_pd(b[2], sums.b10);
+            _mm512_store_pd(b[3], sums.b11);
+            for (Index k = 0; k < kLanes && i0 + k < n; ++k) {
+                Mat2 A, B;
+                A << a[0][k], a[1][k], a[2][k], a[3][k];
+                B << b[0][k], b[1][k], b[2][k], b[3][k];
+                finish_density_row(i0 + k, A, B);
+            }
         }
 #else
         // Two written-out loops (with and without W_ij) on purpose, as for the cohesive loops.
@@ -171,8 +232,10 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
             }
         }
 #endif
+#ifndef VDWDROP_PAIR_LANES
         // The chunk's pair data are in L1 now: its density terms cost no second sweep from memory.
         if (mode.density) density_rows(c);
+#endif
         short_pairs += ns;
         if (!cohesive) continue;
         for (Index i = i0; i < i1; ++i) {

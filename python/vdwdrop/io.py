@@ -15,7 +15,6 @@ Layout of ``RUN.h5`` (schema ``vdwdrop-run/1``)::
 from __future__ import annotations
 
 import datetime as _dt
-import io
 import json
 import os
 import re
@@ -25,6 +24,7 @@ import h5py
 import numpy as np
 
 from ._core import __version__, build_info, get_num_threads
+from ._salvage import _read_attrs, _read_group, _read_group_before, _ZeroPaddedFile
 
 SCHEMA = "vdwdrop-run/1"
 TIMESERIES = [
@@ -95,47 +95,6 @@ def _open_for_append(path):
             # growing datasets must stay resizable: copy keeps maxshape and chunks
         os.replace(tmp, path)
         return h5py.File(path, "a", libver="latest")
-
-
-class _ZeroPaddedFile(io.RawIOBase):
-    """A file cut short, read as if it had its recorded size, the missing bytes zero. HDF5 then opens
-    it without its single-writer/multiple-reader mode, whose readers retry (for minutes) a metadata
-    read that fails its checksum; here such a read fails at once."""
-
-    def __init__(self, path, size):
-        self._file = open(path, "rb")
-        self._real = os.path.getsize(path)
-        self._size = size
-        self._pos = 0
-
-    def readable(self):
-        return True
-
-    def seekable(self):
-        return True
-
-    def seek(self, offset, whence=0):
-        self._pos = offset if whence == 0 else self._pos + offset if whence == 1 else self._size + offset
-        return self._pos
-
-    def tell(self):
-        return self._pos
-
-    def readinto(self, buffer):
-        n = min(len(buffer), max(0, self._size - self._pos))
-        got = 0
-        if self._pos < self._real:
-            self._file.seek(self._pos)
-            data = self._file.read(min(n, self._real - self._pos))
-            got = len(data)
-            buffer[:got] = data
-        buffer[got:n] = bytes(n - got)
-        self._pos += n
-        return n
-
-    def close(self):
-        self._file.close()
-        super().close()
 
 
 def _open_for_read(path):
@@ -374,112 +333,6 @@ class RunFile:
     @property
     def n_frames(self) -> int:
         return len(self.frames.get("time", []))
-
-
-def _readable_prefix(ds):
-    """The longest readable leading part of a dataset along its first axis (bisection), or None."""
-    try:
-        return ds[()]
-    except Exception:
-        pass
-    try:
-        n = ds.shape[0] if ds.shape else 0
-    except Exception:
-        return None
-    lo, hi = 0, n  # ds[:lo] reads; ds[:hi + 1] does not
-    while lo < hi:
-        mid = (lo + hi + 1) // 2
-        try:
-            ds[:mid]
-            lo = mid
-        except Exception:
-            hi = mid - 1
-    return ds[:lo] if lo > 0 else None
-
-
-def _read_group(f, name, damage):
-    """The datasets of group `name` as arrays; each unreadable one goes to `damage` with its error (and
-    a readable leading part, if any, into the result)."""
-    out = {}
-    try:
-        group = f[name]
-        keys = list(group)
-    except Exception as err:
-        damage.append(f"{name} ({err})")
-        return out
-    for k in keys:
-        try:
-            out[k] = group[k][()]
-        except Exception as err:
-            damage.append(f"{name}/{k} ({err})")
-            try:
-                part = _readable_prefix(group[k])
-            except Exception:
-                part = None
-            if part is not None and len(part):
-                out[k] = part
-    return out
-
-
-def _rows_before(ds, eof):
-    """Leading rows of `ds` stored wholly below byte `eof` of a file cut short."""
-    dsid = ds.id
-    if not ds.shape:
-        return 0
-    if ds.chunks is None:
-        off = dsid.get_offset()
-        return ds.shape[0] if off is not None and off + dsid.get_storage_size() <= eof else 0
-    inside = {}
-    for i in range(dsid.get_num_chunks()):
-        info = dsid.get_chunk_info(i)
-        inside[info.chunk_offset[0]] = info.byte_offset + info.size <= eof
-    rows = 0
-    while rows < ds.shape[0] and inside.get(rows, False):
-        rows += ds.chunks[0]
-    return min(rows, ds.shape[0])
-
-
-def _read_group_before(f, name, eof, lost):
-    """The leading parts of the datasets of group `name` that lie before the cut `eof`; the fewest
-    rows read and the most recorded go to lost[name] where something is missing."""
-    out = {}
-    try:
-        group = f[name]
-        keys = list(group)
-    except Exception:
-        lost[name] = (0, 0)
-        return out
-    for k in keys:
-        try:
-            ds = group[k]
-            total = ds.shape[0] if ds.shape else 0
-            rows = _rows_before(ds, eof)
-        except Exception:  # its chunk index lies beyond the cut
-            total, rows = 0, 0
-        if rows:
-            out[k] = ds[:rows]
-        if rows < total or total == 0:
-            was = lost.get(name, (rows, total))
-            lost[name] = (min(was[0], rows), max(was[1], total))
-    return out
-
-
-def _read_attrs(f, name, damage, label=None):
-    """The attributes of group `name` (None: the file's), one at a time, so that one unreadable
-    attribute (its bytes cut off) costs only itself; each failure goes to `damage`."""
-    out = {}
-    try:
-        attrs = (f if name is None else f[name]).attrs
-        keys = list(attrs.keys())
-    except Exception as err:
-        damage.append(f"{name or 'file'} attributes ({err})")
-        return out
-    for k in keys:
-        try:
-            out[k] = attrs[k]
-        except Exception as err:
-            damage.append(f"{label or name + ' attribute'} {k!r} ({err})")
-    return out
 
 
 def open_run(path) -> RunFile:
