@@ -8,7 +8,10 @@
 
 namespace vdwdrop {
 
+using detail::corrected_gradient;
+using detail::heat_flux;
 using detail::mul_add;
+using detail::stress_times;
 
 void Integrator::force_pass()
 {
@@ -78,15 +81,14 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
             if constexpr (Kgc) {
                 const Real l00 = 0.5 * (li[0][k] + Lp[4 * j]), l10 = 0.5 * (li[1][k] + Lp[4 * j + 1]);
                 const Real l01 = 0.5 * (li[2][k] + Lp[4 * j + 2]), l11 = 0.5 * (li[3][k] + Lp[4 * j + 3]);
-                Gx = mul_add(l00, gx, l01 * gy);
-                Gy = mul_add(l10, gx, l11 * gy);
+                corrected_gradient(l00, l10, l01, l11, gx, gy, Gx, Gy);
             }
             // S/rho^2 is symmetric bit for bit (tau = eta (J + J^T) + iso I), so P_01 = P_10: one
             // gather fewer per slot.
             const Real p00 = pi[0][k] + Pp[4 * j], p10 = pi[1][k] + Pp[4 * j + 1];
             const Real p01 = p10, p11 = pi[3][k] + Pp[4 * j + 3];
-            const Real PGx = mul_add(p00, Gx, p01 * Gy);
-            const Real PGy = mul_add(p10, Gx, p11 * Gy);
+            Real PGx, PGy;
+            stress_times(p00, p10, p01, p11, Gx, Gy, PGx, PGy);
             const Real mj = UniformMass ? m[0] : m[j];
             const Real uxij = uix[k] - u[2 * j], uyij = uiy[k] - u[2 * j + 1];
             // du_i/dt = sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) . G_ij
@@ -97,15 +99,15 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
             // deps_i/dt (work), own: -sum_j m_j S_i/rho_i^2 : (u_ij (x) G_ij) (= p_i/rho_i^2 drho_i/dt
             // plus the viscous dissipation); symmetric: -1/2 sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) : (u_ij (x) G_ij).
             // Both conserve the total energy exactly with the momentum equation's pair force.
-            const Real PiGx = mul_add(pi[0][k], Gx, pi[2][k] * Gy);
-            const Real PiGy = mul_add(pi[1][k], Gx, pi[3][k] * Gy);
+            Real PiGx, PiGy;
+            stress_times(pi[0][k], pi[1][k], pi[2][k], pi[3][k], Gx, Gy, PiGx, PiGy);
             const Real work = own_work ? mul_add(-mj, mul_add(uxij, PiGx, uyij * PiGy), de[k])
                                        : mul_add(-(0.5 * mj), mul_add(uxij, PGx, uyij * PGy), de[k]);
             // deps_i/dt (heat) = kappa sum_j 2 m_j (x_j - x_i).grad_i W_ij (T_j - T_i)
             //                    / (rho_i rho_j (r^2 + 0.01 h^2))
             const Real dx = nb_dx[q], dy = nb_dy[q];
             const Real r2 = mul_add(dx, dx, dy * dy);
-            de[k] = work + kappa2 * mj * (-mul_add(dx, gx, dy * gy)) * (T[j] - Ti[k]) / (rhoi[k] * rho[j] * (r2 + reg));
+            de[k] = work + heat_flux(kappa2, mj, mul_add(dx, gx, dy * gy), Ti[k], T[j], rhoi[k], rho[j], r2 + reg);
             // delta-SPH: drho_i/dt += delta h c0 sum_j 2 (rho_j - rho_i) (x_ji . grad_i W_ij) V_j / (r^2 + eps h^2)
             if constexpr (Diffusion)
                 drho[k] += diffusion * (rho[j] - rhoi[k]) * (-mul_add(dx, gx, dy * gy)) * mj / (rho[j] * (r2 + reg));

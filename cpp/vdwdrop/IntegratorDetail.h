@@ -54,4 +54,29 @@ template <KernelType K> inline Real lane_shape(Real R) noexcept
     }
 }
 
+//! The fluid's pair terms (physics.md section 3), shared by the force pass and the pair virial so
+//! that both evaluate one expression. G = G_ij = (L_i + L_j)/2 grad_i W_ij; P = S/rho^2 summed over
+//! the pair for the momentum term, particle i's own for the "own" work term.
+
+//! G_ij = (L_i + L_j)/2 g with Lbar = (L_i + L_j)/2 given by its entries (column-major).
+inline void corrected_gradient(Real l00, Real l10, Real l01, Real l11, Real gx, Real gy, Real& Gx, Real& Gy) noexcept
+{
+    Gx = mul_add(l00, gx, l01 * gy);
+    Gy = mul_add(l10, gx, l11 * gy);
+}
+
+//! P . G for a 2 x 2 P: the momentum pair term (P_i + P_j) . G_ij, and the work term's P_i . G_ij.
+inline void stress_times(Real p00, Real p10, Real p01, Real p11, Real Gx, Real Gy, Real& x, Real& y) noexcept
+{
+    x = mul_add(p00, Gx, p01 * Gy);
+    y = mul_add(p10, Gx, p11 * Gy);
+}
+
+//! Heat-conduction pair term of deps_i/dt: kappa 2 m_j (x_j - x_i).grad_i W_ij (T_j - T_i)
+//! / (rho_i rho_j (r^2 + eps h^2)), with x_ij.grad_i W_ij = xg and r^2 + eps h^2 = r2reg.
+inline Real heat_flux(Real kappa2, Real mj, Real xg, Real Ti, Real Tj, Real rhoi, Real rhoj, Real r2reg) noexcept
+{
+    return kappa2 * mj * (-xg) * (Tj - Ti) / (rhoi * rhoj * r2reg);
+}
+
 } // namespace vdwdrop::detail

@@ -9,7 +9,9 @@
 namespace vdwdrop {
 
 using detail::mul_add;
+using detail::corrected_gradient;
 using detail::lane_shape;
+using detail::stress_times;
 
 template <class F> void Integrator::for_each_pair_force(F&& f)
 {
@@ -44,14 +46,19 @@ template <class F> void Integrator::for_each_pair_force(F&& f)
             while (js[q] != j) ++q;
             Real Gx = m_short_gx[ps], Gy = m_short_gy[ps];
             if (m_p.kgc) {
-                const Mat2 Lm = 0.5 * (m_L[is] + m_L[static_cast<std::size_t>(j)]);
+                const Mat2& Li = m_L[is];
+                const Mat2& Lj = m_L[static_cast<std::size_t>(j)];
                 const Real gx = Gx, gy = Gy;
-                Gx = Lm(0, 0) * gx + Lm(0, 1) * gy;
-                Gy = Lm(1, 0) * gx + Lm(1, 1) * gy;
+                corrected_gradient(0.5 * (Li(0, 0) + Lj(0, 0)), 0.5 * (Li(1, 0) + Lj(1, 0)), 0.5 * (Li(0, 1) + Lj(0, 1)),
+                                   0.5 * (Li(1, 1) + Lj(1, 1)), gx, gy, Gx, Gy);
             }
-            const Mat2 Pij = m_stress_rho2[is] + m_stress_rho2[static_cast<std::size_t>(j)];
-            fx[q] += m[i] * m[j] * (Pij(0, 0) * Gx + Pij(0, 1) * Gy);
-            fy[q] += m[i] * m[j] * (Pij(1, 0) * Gx + Pij(1, 1) * Gy);
+            // The force pass's momentum term, m_i times its m_j (P_i + P_j) . G_ij.
+            const Mat2& Pi = m_stress_rho2[is];
+            const Mat2& Pj = m_stress_rho2[static_cast<std::size_t>(j)];
+            Real PGx, PGy;
+            stress_times(Pi(0, 0) + Pj(0, 0), Pi(1, 0) + Pj(1, 0), Pi(0, 1) + Pj(0, 1), Pi(1, 1) + Pj(1, 1), Gx, Gy, PGx, PGy);
+            fx[q] += m[i] * (m[j] * PGx);
+            fy[q] += m[i] * (m[j] * PGy);
         }
         for (std::size_t k = 0; k < js.size(); ++k) {
             if (fx[k] == 0 && fy[k] == 0) continue;
