@@ -10,12 +10,12 @@ APT_PACKAGES := libeigen3-dev libhdf5-dev pkg-config g++ make
 BUILD_PACKAGES := pybind11 scikit-build-core cmake ninja
 CONSTRAINTS := constraints.txt
 
-.PHONY: demo test system venv install cpp bench ctest pytest fuzz constraints clean
+.PHONY: demo test system venv install cpp cpp-portable bench ctest ctest-portable pytest fuzz constraints clean
 
 demo: install
 	$(PY) -m vdwdrop run -o out
 
-test: install cpp ctest pytest
+test: install cpp ctest ctest-portable pytest
 
 # Debian packages, installed only when missing (apt-get update first).
 system:
@@ -47,6 +47,16 @@ cpp: venv
 
 ctest: cpp
 	$(VENV)/bin/ctest --test-dir $(CPP_BUILD) --output-on-failure
+
+# The C++ tests once more with the portable pair loops in place of the AVX-512 lanes (the code
+# every machine without AVX-512 runs).
+cpp-portable: venv
+	$(VENV)/bin/cmake -S . -B $(CPP_BUILD)-portable -G Ninja -DCMAKE_BUILD_TYPE=Release -DVDWDROP_BUILD_PYTHON=OFF \
+	  -DVDWDROP_BUILD_BENCH=OFF -DVDWDROP_PAIR_LANES=OFF -DCMAKE_MAKE_PROGRAM=$(abspath $(VENV))/bin/ninja >/dev/null
+	$(VENV)/bin/cmake --build $(CPP_BUILD)-portable -j $(JOBS)
+
+ctest-portable: cpp-portable
+	$(VENV)/bin/ctest --test-dir $(CPP_BUILD)-portable --output-on-failure
 
 pytest: install
 	VDWDROP_BENCH=$(abspath $(CPP_BUILD))/bench/vdwdrop-bench $(PY) -m pytest -q

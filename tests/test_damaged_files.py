@@ -83,7 +83,7 @@ def test_fuzzed_truncations_and_byte_flips_end_in_a_clear_answer(run_file, tmp_p
         if proc.returncode == 2:
             assert str(path) in proc.stderr
         codes.append(proc.returncode)
-    assert codes[::2].count(2) >= 10  # the truncations are caught, not read as if whole
+    assert codes[::2] == [2] * 12  # every truncation is caught, none read as if whole
 
 
 def test_intact_copy_still_reads(run_file, tmp_path):

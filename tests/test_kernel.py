@@ -10,11 +10,13 @@ KERNELS = ["hyperbolic", "cubic", "wendland_c2"]
 CLUSTER_STEPS = 3000  # measured: cubic clustering index 0.40, hyperbolic 0
 
 
-def grid_moments(k, n=801):
+def grid_moments(k, n=802):
+    # A grid offset from the kernel's centre by (0.37 d, 0.21 d): no symmetry cancels the first
+    # moment by itself (as tests/cpp/test_kernel.cc).
     L = k.support
-    c = -L + (np.arange(n) + 0.5) * (2 * L / n)
-    x, y = np.meshgrid(c, c)
-    w = k.w(np.hypot(x, y)) * (2 * L / n) ** 2
+    d = 2 * L / (n - 1)
+    x, y = np.meshgrid(-L + (np.arange(n) + 0.37) * d, -L + (np.arange(n) + 0.21) * d)
+    w = k.w(np.hypot(x, y)) * d * d
     return w.sum(), (x * w).sum(), (y * w).sum()
 
 
@@ -22,8 +24,9 @@ def grid_moments(k, n=801):
 @pytest.mark.parametrize("h", [0.5, 1.35, 2.7])
 def test_zeroth_moment_one_first_moment_zero(name, h):
     m0, mx, my = grid_moments(vdwdrop.Kernel(name, h))
-    assert m0 == pytest.approx(1.0, abs=1e-4)
-    assert abs(mx) < 1e-10 and abs(my) < 1e-10
+    # Measured: |m0 - 1| <= 6.2e-10, |first moment| / h <= 1.1e-11 (the hyperbolic kernel's cusp).
+    assert m0 == pytest.approx(1.0, abs=5e-9)
+    assert abs(mx) / h < 1e-10 and abs(my) / h < 1e-10
 
 
 @pytest.mark.parametrize("name", KERNELS)

@@ -7,7 +7,7 @@ import json
 import re
 
 import numpy as np
-from hypothesis import HealthCheck, example, given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 import vdwdrop
@@ -46,7 +46,7 @@ def test_random_configs_are_valid_or_an_error_naming_the_key(entries):
     json.dumps(cfg)
 
 
-DROP_PARAMETERS = ("positions", "velocities", "temperature", "density", "mass", "drop")
+DROP_PARAMETERS = ("positions", "velocities", "temperature", "density", "mass")
 
 
 @given(st.integers(0, 6), st.integers(1, 3), st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=0, max_size=40),

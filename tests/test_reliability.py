@@ -113,6 +113,13 @@ def test_sigkill_leaves_a_readable_file_and_a_checkpoint_to_resume(tmp_path):
     run = io.RunFile(out / "run.h5")  # opens, with every frame flushed before the kill
     assert run.n_frames >= 2
     assert np.all(np.isfinite(run.frames["positions"]))
+    # A copy of the killed run's file cut short (still marked open for writing) is salvaged too.
+    data = (out / "run.h5").read_bytes()
+    (tmp_path / "cut.h5").write_bytes(data[: len(data) // 2])
+    with pytest.raises(io.RunFileError, match="Recoverable:"):
+        io.RunFile(tmp_path / "cut.h5")
+    part = io.RunFile(tmp_path / "cut.h5", partial=True)
+    assert np.array_equal(part.equilibrium["positions"], run.equilibrium["positions"])
     ck = vdwdrop.checkpoint.load_checkpoint(out / "checkpoint.h5")
     assert ck["time"] > 0
     assert cli.main(["run", "-q", "--resume", str(out)]) == 0

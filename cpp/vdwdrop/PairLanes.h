@@ -3,15 +3,16 @@
 /*! The pair pass needs r and 1/r for every pair. Where the target has AVX-512 (VDWDROP_PAIR_LANES),
     1/r comes from the hardware's 14-bit reciprocal square root and two Newton steps, and
     r = r^2 (1/r): multiply-adds in place of a square root and a division, which are the pass's
-    bottleneck otherwise (bench/README.md). The result is within 2 ulp of the correctly rounded
-    1/sqrt(r^2) (tests/cpp/test_kernel.cc), so the pass's results differ from the portable loops'
+    bottleneck otherwise (bench/README.md). The result is within 2 ulp of 1 / std::sqrt(r^2)
+    (tests/cpp/test_kernel.cc), so the pass's results differ from the portable loops'
     at round-off only; each pair's values are a function of the pair alone, so they do not depend
-    on the thread count. Elsewhere PairPass.cc uses the portable loops. */
+    on the thread count. Elsewhere, or when built with VDWDROP_PAIR_LANES=OFF (CMake), the portable
+    loops run. */
 #pragma once
 
 #include "vdwdrop/Kernel.h"
 
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+#if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(VDWDROP_PORTABLE_PAIRS)
 #define VDWDROP_PAIR_LANES 1
 #include <immintrin.h>
 

@@ -12,8 +12,8 @@ class _ZeroPaddedFile(io.RawIOBase):
     read that fails its checksum; here such a read fails at once."""
 
     def __init__(self, path, size):
-        self._file = open(path, "rb")
         self._real = os.path.getsize(path)
+        self._file = open(path, "rb")
         self._size = size
         self._pos = 0
 
@@ -110,28 +110,35 @@ def _rows_before(ds, eof):
     return min(rows, ds.shape[0])
 
 
-def _read_group_before(f, name, eof, lost):
-    """The leading parts of the datasets of group `name` that lie before the cut `eof`; the fewest
-    rows read and the most recorded go to lost[name] where something is missing."""
+def _read_group_before(f, name, eof, damage):
+    """The leading parts of the datasets of group `name` that lie before the cut `eof`. What is
+    incomplete goes to `damage` in one entry for the group: how many arrays lost rows, and the
+    fewest rows any of them keeps."""
     out = {}
     try:
         group = f[name]
         keys = list(group)
     except Exception:
-        lost[name] = (0, 0)
+        damage.append(f"{name} (its index lies beyond the cut)")
         return out
+    short = []  # (rows kept, rows recorded or None where even the shape is lost)
     for k in keys:
         try:
             ds = group[k]
             total = ds.shape[0] if ds.shape else 0
             rows = _rows_before(ds, eof)
-        except Exception:  # its chunk index lies beyond the cut
-            total, rows = 0, 0
-        if rows:
-            out[k] = ds[:rows]
-        if rows < total or total == 0:
-            was = lost.get(name, (rows, total))
-            lost[name] = (min(was[0], rows), max(was[1], total))
+            if rows:
+                out[k] = ds[:rows]
+        except Exception:  # its chunk index or data lie beyond the cut
+            total, rows = None, 0
+            out.pop(k, None)
+        if total is None or rows < total:
+            short.append((rows, total))
+    if short:
+        kept = min(r for r, _ in short)
+        recorded = max((t for _, t in short if t is not None), default=None)
+        of = f" of {recorded}" if recorded is not None else ""
+        damage.append(f"{name}: {len(short)} of {len(keys)} arrays cut short (the shortest keeps {kept}{of} rows)")
     return out
 
 

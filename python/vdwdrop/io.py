@@ -111,7 +111,7 @@ def _open_for_read(path):
             padded = _ZeroPaddedFile(path, cut[1])
             try:
                 return h5py.File(padded, "r"), cut, padded
-            except (OSError, RuntimeError):
+            except Exception:
                 padded.close()
                 raise first from None
         if "consistency flags" not in str(first) and "already open" not in str(first):
@@ -263,7 +263,6 @@ class RunFile:
             raise RunFileError(f"{self.path}: no such file") from None
         except (OSError, RuntimeError) as err:
             raise RunFileError(f"{self.path}: not a readable HDF5 file (truncated or foreign?): {err}") from None
-        self.lost = {}
         try:
             self._read(f, cut)
         finally:
@@ -278,33 +277,39 @@ class RunFile:
                           for k, v in _read_attrs(f, None, damage, "file attribute").items()}
             schema = self.attrs.get("schema", None)
             if schema != SCHEMA:
-                what = "its schema attribute cannot be read: " + ", ".join(damage) if damage and schema is None else \
-                    f"schema {schema!r}, expected {SCHEMA!r}"
+                lost = [d for d in damage if "'schema'" in d]
+                what = lost[0] if lost else f"schema {schema!r}, expected {SCHEMA!r}"
                 raise RunFileError(f"{self.path}: not a vdwdrop run file ({what})")
             try:
                 self.config = json.loads(self.attrs.get("config_json", "{}"))
             except ValueError as err:
                 self.config = {}
                 damage.append(f"config_json ({err})")
+            self.timeseries, self.frames, self.equilibrium, self.equilibrium_info, self.analysis = {}, {}, {}, {}, {}
             if cut:
                 # Only what lies before the cut is read: beyond it the padded file reads zeros.
                 damage.insert(0, f"the file is cut short at {cut[0]} of {cut[1]} bytes ({100 * cut[0] / cut[1]:.0f} %)")
-                for group in ("timeseries", "frames", "equilibrium"):
-                    setattr(self, group, _read_group_before(f, group, cut[0], self.lost) if group in f else {})
-                self.equilibrium_info = _read_attrs(f, "equilibrium", damage) if "equilibrium" in f else {}
-                self.analysis = _read_attrs(f, "analysis", damage) if "analysis" in f else {}
-            else:
-                self.timeseries = _read_group(f, "timeseries", damage)
-                self.frames = _read_group(f, "frames", damage)
-                self.equilibrium = _read_group(f, "equilibrium", damage) if "equilibrium" in f else {}
-                self.equilibrium_info = _read_attrs(f, "equilibrium", damage) if "equilibrium" in f else {}
-                self.analysis = _read_attrs(f, "analysis", damage)
-            for group, (rows, of) in self.lost.items():
-                damage.append(f"{group} after {rows} of {of}" if of else f"{group} (its index lies beyond the cut)")
+            for group in ("timeseries", "frames", "equilibrium", "analysis"):
+                try:
+                    present = group in f
+                except Exception as err:  # the root group's index itself is damaged
+                    damage.append(f"{group} ({err})")
+                    continue
+                if group == "analysis":
+                    self.analysis = _read_attrs(f, group, damage) if present else {}
+                elif not present:
+                    if group != "equilibrium":
+                        damage.append(f"{group} (missing)")
+                elif cut:
+                    setattr(self, group, _read_group_before(f, group, cut[0], damage))
+                else:
+                    setattr(self, group, _read_group(f, group, damage))
+                if group == "equilibrium" and present:
+                    self.equilibrium_info = _read_attrs(f, group, damage)
             if not cut:
                 noted = " ".join(damage)
                 damage += [f"{g}/{k} (missing)" for g, keys in (("timeseries", TIMESERIES), ("frames", ["time", *FRAME_FIELDS]))
-                           for k in keys if k not in getattr(self, g) and f"{g}/{k}" not in noted]
+                           for k in keys if k not in getattr(self, g) and f"{g}/{k}" not in noted and f"{g} (" not in noted]
             self.analysis = {k: (v.item() if hasattr(v, "item") else v) for k, v in self.analysis.items()}
         self.damage = damage
         self.salvage = self._salvage() if damage else ""
