@@ -28,10 +28,11 @@ option(VDWDROP_PAIR_LANES "Use the AVX-512 pair lanes where the target has AVX-5
 if(NOT VDWDROP_PAIR_LANES)
   target_compile_definitions(vdwdrop_core PUBLIC VDWDROP_PORTABLE_PAIRS)
 endif()
-# GCC 12 warns that its own AVX-512 intrinsics (rsqrt14, extract) read an undefined register,
-# a false positive that GCC 13 no longer reports, in the files that use the pair lanes.
+# GCC 12 warns that its own AVX-512 intrinsics (rsqrt14, extract; the pair lanes' and Eigen's
+# reductions) read an undefined register, a false positive that GCC 13 no longer reports: off for
+# the core and everything that links it.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  set_property(SOURCE vdwdrop/PairPass.cc vdwdrop/Observables.cc APPEND PROPERTY COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-uninitialized")
+  target_compile_options(vdwdrop_core PUBLIC -Wno-maybe-uninitialized -Wno-uninitialized)
 endif()
 target_include_directories(vdwdrop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vdwdrop_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -5,7 +5,3 @@ foreach(t ${VDWDROP_CPP_TESTS})
   target_link_libraries(${t} PRIVATE vdwdrop_core)
   add_test(NAME ${t} COMMAND $<TARGET_FILE:${t}>)
 endforeach()
-# GCC 12's false uninitialised warnings on its own AVX-512 intrinsics (cpp/CMakeLists.txt).
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  set_property(SOURCE cpp/test_kernel.cc APPEND PROPERTY COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-uninitialized")
-endif()

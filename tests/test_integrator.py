@@ -250,3 +250,25 @@ def test_short_list_skin_does_not_change_results(drop_factory):
     with pytest.raises(ValueError, match="short_skin"):
         vdwdrop.Integrator(drop_factory(4), short_skin=0.5)  # more than skin
     assert vdwdrop.Integrator(drop_factory(4), skin=0.1).parameters["short_skin"] == 0.1  # unset: min(0.2, skin)
+
+
+def test_pair_diagnostics_of_a_restored_integrator_are_those_of_its_state(drop_factory):
+    # A checkpoint restore installs the derivatives without a pair pass; the virial, velocity
+    # gradients and correction matrices must still be those of the state, not of empty pair data.
+    d = drop_factory(16, jitter=0.02, seed=1)
+    d.deform(1.3)
+    integ = vdwdrop.Integrator(d, kgc=True)
+    integ.run(50)
+    W, G, L = integ.pair_virial(), integ.velocity_gradient(), integ.correction_matrices()
+    assert np.abs(W).max() > 0 and np.abs(G).max() > 0
+    copy = vdwdrop.Drop(d.positions, velocities=d.velocities, temperature=d.temperature, mass=d.mass, density=d.density)
+    restored = vdwdrop.Integrator(copy, kgc=True)
+    restored.set_clock(integ.time, integ.step_count)
+    restored.verlet_reference = integ.verlet_reference
+    restored.set_derivatives(*integ.derivatives())
+    np.testing.assert_array_equal(restored.pair_virial(), W)
+    np.testing.assert_array_equal(restored.velocity_gradient(), G)
+    np.testing.assert_array_equal(restored.correction_matrices(), L)
+    restored.run(10)
+    integ.run(10)
+    assert np.array_equal(copy.positions, d.positions)  # the diagnostics left the trajectory alone

@@ -133,14 +133,28 @@ const Derivatives& Integrator::derivatives()
 
 const std::vector<Mat2>& Integrator::velocity_gradient()
 {
-    derivatives();
+    refresh_pair_state();
     return m_gradu;
 }
 
 const std::vector<Mat2>& Integrator::correction_matrices()
 {
-    derivatives();
+    refresh_pair_state();
     return m_L;
+}
+
+void Integrator::refresh_pair_state()
+{
+    check_state("before the pair diagnostics");
+    if (!lists_cover(m_drop.positions())) update_verlet_list();
+    const bool summed = m_p.summation_density();
+    // The pair data are a function of the positions, so they come out as the step's evaluation
+    // left them; a summed density likewise.
+    pair_pass({false, summed, !summed});
+    if (summed) {
+        sum_density(m_p.normalised_density());
+        density_pass();
+    }
 }
 
 bool Integrator::masses_uniform() const noexcept

@@ -128,9 +128,10 @@ public:
     //! n . (P n) is the normal pressure there. Evaluated at the current state.
     Vec2 pressure_across(const Vec2& point, const Vec2& normal, Real half_length);
 
-    //! Derivatives at the current state (evaluated on demand), the corrected velocity gradients
-    //! and the correction matrices L_i of that evaluation. Diagnostic access for tests and analysis.
+    //! Derivatives at the current state (evaluated on demand, or as restored by set_derivatives).
     const Derivatives& derivatives();
+    //! The corrected velocity gradients (grad u)_i and correction matrices L_i at the current
+    //! state. Diagnostic access for tests and analysis.
     const std::vector<Mat2>& velocity_gradient();
     const std::vector<Mat2>& correction_matrices();
 
@@ -168,6 +169,11 @@ private:
     //! Derivatives of the current state, which is the state after step `at_step` of a continuous
     //! trajectory (the cohesive schedule of multiple time stepping depends on it).
     void evaluate(Index at_step, Filter filter = Filter::Off, Weights weights = Weights::Discard);
+    //! Short-range pair data and the density/correction terms (L_i, grad u_i, S_i/rho_i^2) of the
+    //! current state, for the diagnostics: a step's evaluation leaves those of its predicted
+    //! fields, and a restored integrator has none. Leaves the derivatives, the cohesive force and
+    //! its history as they are, and the Verlet lists too while they cover the positions.
+    void refresh_pair_state();
     //! Start a new trajectory: the next evaluation samples the cohesive force exactly.
     void reset_cohesive_history() noexcept;
     //! Multiple time stepping: record the exact m_acoh of a sampled step, or set m_acoh to the

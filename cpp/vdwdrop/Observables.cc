@@ -15,7 +15,7 @@ using detail::stress_times;
 
 template <class F> void Integrator::for_each_pair_force(F&& f)
 {
-    derivatives(); // pair data, L_i and P_i of the current state
+    refresh_pair_state(); // pair data, L_i and P_i of the current state
     const RowMatrixX2& x = m_drop.positions();
     const VectorX& m = m_drop.mass();
     const Index n = m_drop.size();
