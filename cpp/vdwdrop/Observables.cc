@@ -178,11 +178,7 @@ Real cohesive_shape_sum(const Real* x, const Real* m, const std::int32_t* j_of, 
     const V xi = splat(xs), yi = splat(ys);
     V sum = _mm512_setzero_pd();
     for (Index p = 0; p < count; p += 8) {
-        const Mask live = count - p >= 8 ? Mask(0xFF) : Mask((1u << (count - p)) - 1);
-        const __m256i j = _mm256_maskz_loadu_epi32(live, j_of + p);
-        const __m256i j2 = _mm256_slli_epi32(j, 1);
-        const V dx = _mm512_sub_pd(xi, _mm512_mask_i32gather_pd(xi, live, j2, x, 8));
-        const V dy = _mm512_sub_pd(yi, _mm512_mask_i32gather_pd(yi, live, j2, x + 1, 8));
+        const auto [live, j, dx, dy] = row_slots(x, j_of, p, count, xi, yi);
         const V R = _mm512_mul_pd(_mm512_sqrt_pd(_mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy))), splat(inv_h));
         const V mj = UniformMass ? splat(m[0]) : _mm512_mask_i32gather_pd(splat(0), live, j, m, 8);
         sum = _mm512_mask3_fmadd_pd(mj, Shape<K>::f(R), sum, live);

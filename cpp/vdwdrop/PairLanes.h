@@ -35,6 +35,22 @@ inline V inverse_sqrt(V s) noexcept
     return _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(s, _mm512_setzero_pd(), _CMP_GT_OQ), y);
 }
 
+//! Eight slots p, ..., p + 7 of a long-list row of `count` slots: the live lanes (a masked tail),
+//! their neighbours j and x_ij. Dead lanes read particle i itself, so their x_ij is exactly zero.
+struct RowSlots {
+    Mask live;
+    __m256i j;
+    V dx, dy;
+};
+inline RowSlots row_slots(const Real* x, const std::int32_t* j_of, Index p, Index count, V xi, V yi) noexcept
+{
+    const Mask live = count - p >= 8 ? Mask(0xFF) : Mask((1u << (count - p)) - 1);
+    const __m256i j = _mm256_maskz_loadu_epi32(live, j_of + p);
+    const __m256i j2 = _mm256_slli_epi32(j, 1);
+    return {live, j, _mm512_sub_pd(xi, _mm512_mask_i32gather_pd(xi, live, j2, x, 8)),
+            _mm512_sub_pd(yi, _mm512_mask_i32gather_pd(yi, live, j2, x + 1, 8))};
+}
+
 //! The kernel shapes f(R) and f'(R) of KernelShape<K> (Kernel.h), zero for R >= 2.
 template <KernelType K> struct Shape;
 

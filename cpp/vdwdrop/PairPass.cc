@@ -72,12 +72,8 @@ inline Vec2 cohesive_row_lanes(const Real* x, const Real* m, const std::int32_t*
     V ax = _mm512_setzero_pd(), ay = _mm512_setzero_pd();
     Index within = 0;
     for (Index p = 0; p < count; p += 8) {
-        const Mask live = count - p >= 8 ? Mask(0xFF) : Mask((1u << (count - p)) - 1);
-        const __m256i j = _mm256_maskz_loadu_epi32(live, j_of + p);
-        const __m256i j2 = _mm256_slli_epi32(j, 1);
-        // Dead lanes read particle i itself: dx = dy = 0, so they add exact zeros.
-        const V dx = _mm512_sub_pd(xi, _mm512_mask_i32gather_pd(xi, live, j2, x, 8));
-        const V dy = _mm512_sub_pd(yi, _mm512_mask_i32gather_pd(yi, live, j2, x + 1, 8));
+        // Dead lanes have dx = dy = 0, so they add exact zeros.
+        const auto [live, j, dx, dy] = row_slots(x, j_of, p, count, xi, yi);
         const V r2 = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
         const V inv_r = inverse_sqrt(r2);
         const V R = _mm512_mul_pd(_mm512_mul_pd(r2, inv_r), splat(ihl));
