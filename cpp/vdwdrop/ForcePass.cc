@@ -17,6 +17,11 @@ void Integrator::force_pass()
 {
     const Index chunks = short_chunks();
     const bool uniform_mass = masses_uniform(); // always, in the experiment
+    const Index n = m_drop.size();
+    const Real* rho = m_drop.density().data();
+    m_inv_rho.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) m_inv_rho[static_cast<std::size_t>(i)] = 1 / rho[i];
 #pragma omp parallel for schedule(static)
     for (Index c = 0; c < chunks; ++c) {
         if (m_p.delta > 0) {
@@ -44,10 +49,9 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
     const Real* Lp = m_L.front().data();
     const Real* Pp = m_stress_rho2.front().data();
     const std::int32_t* nb_j = m_short_j.data();
-    const Real *nb_dx = m_short_dx.data(), *nb_dy = m_short_dy.data();
-    const Real *nb_gx = m_short_gx.data(), *nb_gy = m_short_gy.data();
+    const Real *nb_gx = m_short_gx.data(), *nb_gy = m_short_gy.data(), *nb_heat = m_short_heat.data();
+    const Real* inv_rho = m_inv_rho.data();
     const Real kappa2 = 2 * m_p.kappa;
-    const Real reg = m_p.heat_regulariser * m_p.h * m_p.h;
     const Real inv_c = 1.0 / m_p.heat_capacity();
     const Real diffusion = 2 * m_p.delta * m_p.h * m_p.delta_sound_speed;
     const bool own_work = m_p.work == "own";
@@ -55,8 +59,8 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
     const std::size_t base = chunk_base(c);
     const Index slots = chunk_slots(c);
     // One row per lane, each summed in its own slot order (padding slots add exact zeros: their
-    // x_ij, grad W and u_ij are zero, and the heat term's denominator is positive).
-    Real li[4][kLanes], pi[4][kLanes], uix[kLanes], uiy[kLanes], Ti[kLanes], rhoi[kLanes];
+    // x_ij, grad W, heat factor and u_ij are zero).
+    Real li[4][kLanes], pi[4][kLanes], uix[kLanes], uiy[kLanes], Ti[kLanes], rhoi[kLanes], inv_rhoi[kLanes];
     for (Index k = 0; k < kLanes; ++k) {
         const Index i = lane_particle(c, k);
         for (Index e = 0; e < 4; ++e) {
@@ -67,6 +71,7 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
         uiy[k] = u[2 * i + 1];
         Ti[k] = T[i];
         rhoi[k] = rho[i];
+        inv_rhoi[k] = inv_rho[i];
     }
     Real ax[kLanes] = {}, ay[kLanes] = {}, de[kLanes] = {}, drho[kLanes] = {};
     for (Index s = 0; s < slots; ++s) {
@@ -105,12 +110,10 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
                                        : mul_add(-(0.5 * mj), mul_add(uxij, PGx, uyij * PGy), de[k]);
             // deps_i/dt (heat) = kappa sum_j 2 m_j (x_j - x_i).grad_i W_ij (T_j - T_i)
             //                    / (rho_i rho_j (r^2 + 0.01 h^2))
-            const Real dx = nb_dx[q], dy = nb_dy[q];
-            const Real r2 = mul_add(dx, dx, dy * dy);
-            de[k] = work + heat_flux(kappa2, mj, mul_add(dx, gx, dy * gy), Ti[k], T[j], rhoi[k], rho[j], r2 + reg);
+            const Real heat = nb_heat[q];
+            de[k] = work + heat_flux(kappa2, mj, heat, Ti[k], T[j], inv_rhoi[k], inv_rho[j]);
             // delta-SPH: drho_i/dt += delta h c0 sum_j 2 (rho_j - rho_i) (x_ji . grad_i W_ij) V_j / (r^2 + eps h^2)
-            if constexpr (Diffusion)
-                drho[k] += diffusion * (rho[j] - rhoi[k]) * (-mul_add(dx, gx, dy * gy)) * mj / (rho[j] * (r2 + reg));
+            if constexpr (Diffusion) drho[k] += diffusion * (rho[j] - rhoi[k]) * (-heat) * mj * inv_rho[j];
         }
     }
     for (Index k = 0; k < kLanes && i0 + k < n; ++k) {

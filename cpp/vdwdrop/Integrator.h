@@ -142,9 +142,10 @@ public:
 
     const PhaseTimes& phase_times() const noexcept { return m_times; }
     void reset_phase_times() noexcept { m_times = PhaseTimes(); }
-    //! Pairs (i, j), counted once per direction, in the last evaluation's short and long lists.
-    Index short_pairs() const noexcept { return m_short_pairs; }
-    Index long_pairs() const noexcept { return m_long_pairs; }
+    //! Pairs (i, j), counted once per direction, within 2h and 2H in the Verlet lists at the
+    //! current positions (0 before the first evaluation); a sweep over the lists per call.
+    Index short_pairs() const;
+    Index long_pairs() const;
     //! Positions the Verlet lists were built at (empty before the first build); part of the
     //! integrator state for bitwise restarts.
     RowMatrixX2 verlet_reference() const;
@@ -270,9 +271,10 @@ private:
     Index m_short_rebuilds = 0;
     bool m_long_valid = false;
     Index m_rebuilds = 0;
-    // Short-range pair data on the short Verlet list's slots: x_ij, W_ij, grad_i W_ij, all exactly
-    // zero for candidates at r >= 2h, so the passes over them need no branch.
-    std::vector<Real> m_short_dx, m_short_dy, m_short_w, m_short_gx, m_short_gy;
+    // Short-range pair data on the short Verlet list's slots: x_ij, W_ij, grad_i W_ij and the heat
+    // term's factor (x_ij . grad_i W_ij) / (r^2 + eps h^2), all exactly zero for candidates at
+    // r >= 2h, so the passes over them need no branch.
+    std::vector<Real> m_short_dx, m_short_dy, m_short_w, m_short_gx, m_short_gy, m_short_heat;
     RowMatrixX2 m_acoh; //!< cohesive acceleration of the last evaluation (summed or extrapolated)
     CohesiveHistory m_coh;
 
@@ -280,6 +282,7 @@ private:
     std::vector<Mat2> m_L, m_gradu;
     std::vector<Mat2> m_stress_rho2; //!< S_i / rho_i^2, the stress term of the momentum equation
     std::vector<Real> m_V;
+    std::vector<Real> m_inv_rho; //!< 1 / rho_i for the force pass's heat term
     VectorX m_raw_density; //!< plain sums of the normalised summation density (scratch)
     Derivatives m_d;
     RowMatrixX2 m_half_u; //!< leapfrog half-step fields
@@ -288,7 +291,6 @@ private:
     std::uint64_t m_d_hash = 0;
 
     PhaseTimes m_times;
-    Index m_short_pairs = 0, m_long_pairs = 0;
 };
 
 } // namespace vdwdrop

@@ -73,10 +73,11 @@ inline void stress_times(Real p00, Real p10, Real p01, Real p11, Real Gx, Real G
 }
 
 //! Heat-conduction pair term of deps_i/dt: kappa 2 m_j (x_j - x_i).grad_i W_ij (T_j - T_i)
-//! / (rho_i rho_j (r^2 + eps h^2)), with x_ij.grad_i W_ij = xg and r^2 + eps h^2 = r2reg.
-inline Real heat_flux(Real kappa2, Real mj, Real xg, Real Ti, Real Tj, Real rhoi, Real rhoj, Real r2reg) noexcept
+//! / (rho_i rho_j (r^2 + eps h^2)), with heat = x_ij.grad_i W_ij / (r^2 + eps h^2) (the pair pass's)
+//! and the particles' 1/rho.
+inline Real heat_flux(Real kappa2, Real mj, Real heat, Real Ti, Real Tj, Real inv_rhoi, Real inv_rhoj) noexcept
 {
-    return kappa2 * mj * (-xg) * (Tj - Ti) / (rhoi * rhoj * r2reg);
+    return kappa2 * mj * (-heat) * (Tj - Ti) * (inv_rhoi * inv_rhoj);
 }
 
 } // namespace vdwdrop::detail

@@ -180,6 +180,7 @@ void Integrator::build_short_list(const RowMatrixX2& positions)
     m_short_w.resize(total);
     m_short_gx.resize(total);
     m_short_gy.resize(total);
+    m_short_heat.resize(total);
     m_short_x = positions;
     ++m_short_rebuilds;
 }

@@ -3,7 +3,8 @@
 /*! The pair pass needs r and 1/r for every pair. Where the target has AVX-512 (VDWDROP_PAIR_LANES),
     1/r comes from the hardware's 14-bit reciprocal square root and two Newton steps, and
     r = r^2 (1/r): multiply-adds in place of a square root and a division, which are the pass's
-    bottleneck otherwise (bench/README.md). The result is within 2 ulp of 1 / std::sqrt(r^2)
+    bottleneck otherwise (bench/README.md); the heat term's 1/(r^2 + eps h^2) likewise comes from the
+    14-bit reciprocal and two Newton steps. The result is within 2 ulp of 1 / std::sqrt(r^2)
     (tests/cpp/test_kernel.cc), so the pass's results differ from the portable loops'
     at round-off only; each pair's values are a function of the pair alone, so they do not depend
     on the thread count. Elsewhere, or when built with VDWDROP_PAIR_LANES=OFF (CMake), the portable
@@ -35,6 +36,15 @@ inline V inverse_sqrt(V s) noexcept
     return _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(s, _mm512_setzero_pd(), _CMP_GT_OQ), y);
 }
 
+//! 1/d for d > 0: y0 = rcp14(d) (relative error < 2^-14) and two Newton steps y <- y + y (1 - d y),
+//! each adding its correction with one rounding.
+inline V reciprocal(V d) noexcept
+{
+    V y = _mm512_rcp14_pd(d);
+    y = _mm512_fmadd_pd(y, _mm512_fnmadd_pd(d, y, splat(1)), y);
+    return _mm512_fmadd_pd(y, _mm512_fnmadd_pd(d, y, splat(1)), y);
+}
+
 //! Eight slots p, ..., p + 7 of a long-list row of `count` slots: the live lanes (a masked tail),
 //! their neighbours j and x_ij. Dead lanes read particle i itself, so their x_ij is exactly zero.
 struct RowSlots {
@@ -51,8 +61,23 @@ inline RowSlots row_slots(const Real* x, const std::int32_t* j_of, Index p, Inde
             _mm512_sub_pd(yi, _mm512_mask_i32gather_pd(yi, live, j2, x + 1, 8))};
 }
 
-//! The kernel shapes f(R) and f'(R) of KernelShape<K> (Kernel.h), zero for R >= 2.
+//! The kernel shapes f(R) and f'(R) of KernelShape<K> (Kernel.h), zero for R >= 2, and f'(R)/r
+//! from r^2 and 1/r (R = r/h, ih = 1/h): the gradient's factor, grad_i W_ij = x_ij f'(R)/r (times
+//! the normalisation over h).
 template <KernelType K> struct Shape;
+
+//! f'(R)/r through R = r^2 (1/r) / h, for the shapes that need R itself.
+template <class S> inline V df_over_r_through_R(V r2, V inv_r, Real ih) noexcept
+{
+    return _mm512_mul_pd(S::df(_mm512_mul_pd(_mm512_mul_pd(r2, inv_r), splat(ih))), inv_r);
+}
+
+//! inner for t = R^2 < 1, outer for 1 <= t < 4, 0 beyond.
+inline V select_by_square(V t, V inner, V outer) noexcept
+{
+    const V v = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(t, splat(1), _CMP_LT_OQ), outer, inner);
+    return _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(t, splat(4), _CMP_LT_OQ), v);
+}
 
 template <> struct Shape<KernelType::Hyperbolic> {
     static V f(V R) noexcept
@@ -68,6 +93,16 @@ template <> struct Shape<KernelType::Hyperbolic> {
         const V inner = _mm512_fmsub_pd(_mm512_mul_pd(splat(3), R), R, splat(6)); // 3R^2 - 6
         const V outer = _mm512_mul_pd(_mm512_mul_pd(splat(-3), s), s);           // -3 (2 - R)^2
         return select(R, inner, outer);
+    }
+    //! f'(R)/r without R: with t = R^2, (3t - 6)/r for R < 1 and -3 (2 - R)^2 / r = -(12 + 3t)/r + 12/h
+    //! for 1 <= R < 2 (R/r = 1/h). The outer form cancels towards R = 2, where f' -> 0: its error is a
+    //! few ulp of 12/h, the size of the terms it is summed with.
+    static V df_over_r(V r2, V inv_r, Real ih) noexcept
+    {
+        const V t = _mm512_mul_pd(r2, splat(ih * ih));
+        const V inner = _mm512_mul_pd(_mm512_fmsub_pd(splat(3), t, splat(6)), inv_r);
+        const V outer = _mm512_fmadd_pd(_mm512_fnmsub_pd(splat(3), t, splat(12)), inv_r, splat(12 * ih));
+        return select_by_square(t, inner, outer);
     }
     //! inner for R < 1, outer for 1 <= R < 2, 0 beyond.
     static V select(V R, V inner, V outer) noexcept
@@ -92,6 +127,15 @@ template <> struct Shape<KernelType::CubicSpline> {
         const V outer = _mm512_mul_pd(_mm512_mul_pd(splat(-0.75), s), s);            // -0.75 (2 - R)^2
         return Shape<KernelType::Hyperbolic>::select(R, inner, outer);
     }
+    //! f'(R)/r without R: (2.25t - 3R)/r = 2.25t/r - 3/h for R < 1 and -0.75 (2 - R)^2 / r =
+    //! -(3 + 0.75t)/r + 3/h for 1 <= R < 2, with t = R^2.
+    static V df_over_r(V r2, V inv_r, Real ih) noexcept
+    {
+        const V t = _mm512_mul_pd(r2, splat(ih * ih));
+        const V inner = _mm512_fmsub_pd(_mm512_mul_pd(splat(2.25), t), inv_r, splat(3 * ih));
+        const V outer = _mm512_fmadd_pd(_mm512_fnmsub_pd(splat(0.75), t, splat(3)), inv_r, splat(3 * ih));
+        return select_by_square(t, inner, outer);
+    }
 };
 
 template <> struct Shape<KernelType::WendlandC2> {
@@ -108,6 +152,7 @@ template <> struct Shape<KernelType::WendlandC2> {
         const V v = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(splat(-5), R), t), _mm512_mul_pd(t, t)); // -5R (1 - R/2)^3
         return _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(R, splat(2), _CMP_LT_OQ), v);
     }
+    static V df_over_r(V r2, V inv_r, Real ih) noexcept { return df_over_r_through_R<Shape>(r2, inv_r, ih); }
 };
 
 } // namespace vdwdrop::lanes

@@ -17,14 +17,14 @@ struct RowSums {
 };
 
 //! Short-range pair data of one slot of a short-list chunk (its 8 rows in the 8 lanes): x_ij,
-//! grad_i W_ij = (x_ij / r) dW/dr and, with Weights, W_ij. With Density, adds the slot to the rows'
-//! A_i and B_i with the operations of density_rows, in its slot order (the same bits). Returns the
-//! lanes' pairs within 2h among the rows' real slots (`real` marks them).
+//! grad_i W_ij = (x_ij / r) dW/dr, the heat factor x_ij.grad_i W_ij / (r^2 + reg) and, with
+//! Weights, W_ij. With Density, adds the slot to the rows' A_i and B_i with the operations of
+//! density_rows, in its slot order (the same bits).
 template <KernelType K, bool Weights, bool Density>
-inline Index short_slot_lanes(const Real* x, const std::int32_t* j_of, lanes::V xi, lanes::V yi, lanes::Mask real,
-                              Real ws, Real gs, Real ihs, Real rs2, Real* dx_out, Real* dy_out, Real* w_out,
-                              Real* gx_out, Real* gy_out, const Real* V_of, const Real* u, lanes::V uix,
-                              lanes::V uiy, RowSums& sums) noexcept
+inline void short_slot_lanes(const Real* x, const std::int32_t* j_of, lanes::V xi, lanes::V yi, Real ws, Real gs,
+                             Real ihs, Real reg, Real* dx_out, Real* dy_out, Real* w_out, Real* gx_out, Real* gy_out,
+                             Real* heat_out, const Real* V_of, const Real* u, lanes::V uix, lanes::V uiy,
+                             RowSums& sums) noexcept
 {
     using namespace lanes;
     const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j_of));
@@ -33,14 +33,18 @@ inline Index short_slot_lanes(const Real* x, const std::int32_t* j_of, lanes::V 
     const V dy = _mm512_sub_pd(yi, _mm512_mask_i32gather_pd(_mm512_setzero_pd(), Mask(0xFF), j2, x + 1, 8));
     const V r2 = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
     const V inv_r = inverse_sqrt(r2); // coincident particles exert no gradient
-    const V R = _mm512_mul_pd(_mm512_mul_pd(r2, inv_r), splat(ihs));
-    const V f = _mm512_mul_pd(_mm512_mul_pd(splat(gs), Shape<K>::df(R)), inv_r);
+    const V f = _mm512_mul_pd(splat(gs), Shape<K>::df_over_r(r2, inv_r, ihs));
     const V gx = _mm512_mul_pd(f, dx), gy = _mm512_mul_pd(f, dy);
     _mm512_storeu_pd(dx_out, dx);
     _mm512_storeu_pd(dy_out, dy);
-    if constexpr (Weights) _mm512_storeu_pd(w_out, _mm512_mul_pd(splat(ws), Shape<K>::f(R)));
+    if constexpr (Weights) {
+        const V R = _mm512_mul_pd(_mm512_mul_pd(r2, inv_r), splat(ihs));
+        _mm512_storeu_pd(w_out, _mm512_mul_pd(splat(ws), Shape<K>::f(R)));
+    }
     _mm512_storeu_pd(gx_out, gx);
     _mm512_storeu_pd(gy_out, gy);
+    _mm512_storeu_pd(heat_out, _mm512_mul_pd(_mm512_fmadd_pd(dx, gx, _mm512_mul_pd(dy, gy)),
+                                             reciprocal(_mm512_add_pd(r2, splat(reg)))));
     if constexpr (Density) {
         const V Vj = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), Mask(0xFF), j, V_of, 8);
         const V xjx = _mm512_xor_pd(dx, splat(-0.0)), xjy = _mm512_xor_pd(dy, splat(-0.0));
@@ -57,33 +61,27 @@ inline Index short_slot_lanes(const Real* x, const std::int32_t* j_of, lanes::V 
         sums.b10 = _mm512_fmadd_pd(Vuy, gx, sums.b10);
         sums.b11 = _mm512_fmadd_pd(Vuy, gy, sums.b11);
     }
-    return __builtin_popcount(static_cast<unsigned>(real & _mm512_cmp_pd_mask(r2, splat(rs2), _CMP_LT_OQ)));
 }
 
 //! Cohesive sum of one long-list row, sum_j m_j dW^H/dr (x_ij / r), eight slots at a time (a
-//! masked tail), the lanes' partial sums added in a fixed tree. Adds the row's pairs within 2H
-//! to `pairs`.
+//! masked tail), the lanes' partial sums added in a fixed tree.
 template <KernelType K, bool UniformMass>
 inline Vec2 cohesive_row_lanes(const Real* x, const Real* m, const std::int32_t* j_of, Index count, Real xs, Real ys,
-                               Real ihl, Real rl2, Index& pairs) noexcept
+                               Real ihl) noexcept
 {
     using namespace lanes;
     const V xi = splat(xs), yi = splat(ys);
     V ax = _mm512_setzero_pd(), ay = _mm512_setzero_pd();
-    Index within = 0;
     for (Index p = 0; p < count; p += 8) {
         // Dead lanes have dx = dy = 0, so they add exact zeros.
         const auto [live, j, dx, dy] = row_slots(x, j_of, p, count, xi, yi);
         const V r2 = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
         const V inv_r = inverse_sqrt(r2);
-        const V R = _mm512_mul_pd(_mm512_mul_pd(r2, inv_r), splat(ihl));
         const V mj = UniformMass ? splat(m[0]) : _mm512_mask_i32gather_pd(splat(0), live, j, m, 8);
-        const V fl = _mm512_mul_pd(_mm512_mul_pd(mj, Shape<K>::df(R)), inv_r);
+        const V fl = _mm512_mul_pd(mj, Shape<K>::df_over_r(r2, inv_r, ihl));
         ax = _mm512_fmadd_pd(fl, dx, ax);
         ay = _mm512_fmadd_pd(fl, dy, ay);
-        within += __builtin_popcount(static_cast<unsigned>(live & _mm512_cmp_pd_mask(r2, splat(rl2), _CMP_LT_OQ)));
     }
-    pairs += within;
     return Vec2(_mm512_reduce_add_pd(ax), _mm512_reduce_add_pd(ay));
 }
 #endif
@@ -108,35 +106,30 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
     const Real* x = m_drop.positions().data();
     const Real* m = m_drop.mass().data();
     const Index n = m_drop.size();
-    const Real rs2 = m_kernel.support() * m_kernel.support();
-    const Real rl2 = m_kernel_long.support() * m_kernel_long.support();
     const Real ihs = m_kernel.inv_h(), ihl = m_kernel_long.inv_h();
     const Real ws = m_kernel.normalisation(), gs = m_kernel.normalisation() * ihs;
     const Real gl = 2 * m_p.alpha * m_kernel_long.normalisation() * ihl;
     const std::int32_t* vl_j = m_long_j.data();
     const std::int32_t* nb_j = m_short_j.data();
     Real *nb_dx = m_short_dx.data(), *nb_dy = m_short_dy.data(), *nb_w = m_short_w.data();
-    Real *nb_gx = m_short_gx.data(), *nb_gy = m_short_gy.data();
+    Real *nb_gx = m_short_gx.data(), *nb_gy = m_short_gy.data(), *nb_heat = m_short_heat.data();
+    const Real reg = m_p.heat_regulariser * m_p.h * m_p.h;
     [[maybe_unused]] const Real m0 = m[0];
     const bool uniform_mass = masses_uniform();
     const bool cohesive = mode.cohesive;
     if (mode.density) compute_volumes();
     const Index chunks = short_chunks();
-    Index short_pairs = 0, long_pairs = 0;
-#pragma omp parallel for schedule(static) reduction(+ : short_pairs, long_pairs)
+#pragma omp parallel for schedule(static)
     for (Index c = 0; c < chunks; ++c) {
         const Index i0 = c * kLanes, i1 = std::min(n, i0 + kLanes);
         const std::size_t base = chunk_base(c);
         const Index slots = chunk_slots(c);
         Real xi[kLanes], yi[kLanes];
-        Index len[kLanes];
         for (Index k = 0; k < kLanes; ++k) {
             const Index i = lane_particle(c, k);
             xi[k] = x[2 * i];
             yi[k] = x[2 * i + 1];
-            len[k] = i0 + k < n ? m_short_len[static_cast<std::size_t>(i)] : 0;
         }
-        Index ns = 0;
 #ifdef VDWDROP_PAIR_LANES
         const lanes::V xv = _mm512_loadu_pd(xi), yv = _mm512_loadu_pd(yi);
         const Real* u = m_drop.velocities().data();
@@ -156,16 +149,15 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
         RowSums sums{zero, zero, zero, zero, zero, zero, zero, zero};
         for (Index s = 0; s < slots; ++s) {
             const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
-            lanes::Mask real = 0;
-            for (Index k = 0; k < kLanes; ++k) real |= lanes::Mask((s < len[k]) << k);
             Real *dxo = nb_dx + row, *dyo = nb_dy + row, *wo = nb_w + row, *gxo = nb_gx + row, *gyo = nb_gy + row;
+            Real* heo = nb_heat + row;
             const std::int32_t* js = nb_j + row;
             if (mode.density)
-                ns += mode.weights ? short_slot_lanes<K, true, true>(x, js, xv, yv, real, ws, gs, ihs, rs2, dxo, dyo, wo, gxo, gyo, V_of, u, uix, uiy, sums)
-                                   : short_slot_lanes<K, false, true>(x, js, xv, yv, real, ws, gs, ihs, rs2, dxo, dyo, wo, gxo, gyo, V_of, u, uix, uiy, sums);
+                mode.weights ? short_slot_lanes<K, true, true>(x, js, xv, yv, ws, gs, ihs, reg, dxo, dyo, wo, gxo, gyo, heo, V_of, u, uix, uiy, sums)
+                             : short_slot_lanes<K, false, true>(x, js, xv, yv, ws, gs, ihs, reg, dxo, dyo, wo, gxo, gyo, heo, V_of, u, uix, uiy, sums);
             else
-                ns += mode.weights ? short_slot_lanes<K, true, false>(x, js, xv, yv, real, ws, gs, ihs, rs2, dxo, dyo, wo, gxo, gyo, V_of, u, uix, uiy, sums)
-                                   : short_slot_lanes<K, false, false>(x, js, xv, yv, real, ws, gs, ihs, rs2, dxo, dyo, wo, gxo, gyo, V_of, u, uix, uiy, sums);
+                mode.weights ? short_slot_lanes<K, true, false>(x, js, xv, yv, ws, gs, ihs, reg, dxo, dyo, wo, gxo, gyo, heo, V_of, u, uix, uiy, sums)
+                             : short_slot_lanes<K, false, false>(x, js, xv, yv, ws, gs, ihs, reg, dxo, dyo, wo, gxo, gyo, heo, V_of, u, uix, uiy, sums);
         }
         if (mode.density) {
             alignas(64) Real a[4][kLanes], b[4][kLanes];
@@ -190,7 +182,7 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
         for (Index s = 0; s < slots; ++s) {
             const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
             if (mode.weights) {
-#pragma omp simd reduction(+ : ns)
+#pragma omp simd
                 for (Index k = 0; k < kLanes; ++k) {
                     const std::size_t p = row + static_cast<std::size_t>(k);
                     const std::int32_t j = nb_j[p];
@@ -206,10 +198,10 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
                     nb_w[p] = ws * Shape::f(R);
                     nb_gx[p] = f * dx;
                     nb_gy[p] = f * dy;
-                    ns += (s < len[k]) & (r2 < rs2);
+                    nb_heat[p] = (dx * (f * dx) + dy * (f * dy)) / (r2 + reg);
                 }
             } else {
-#pragma omp simd reduction(+ : ns)
+#pragma omp simd
                 for (Index k = 0; k < kLanes; ++k) {
                     const std::size_t p = row + static_cast<std::size_t>(k);
                     const std::int32_t j = nb_j[p];
@@ -223,7 +215,7 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
                     nb_dy[p] = dy;
                     nb_gx[p] = f * dx;
                     nb_gy[p] = f * dy;
-                    ns += (s < len[k]) & (r2 < rs2);
+                    nb_heat[p] = (dx * (f * dx) + dy * (f * dy)) / (r2 + reg);
                 }
             }
         }
@@ -232,22 +224,20 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
         // The chunk's pair data are in L1 now: its density terms cost no second sweep from memory.
         if (mode.density) density_rows(c);
 #endif
-        short_pairs += ns;
         if (!cohesive) continue;
         for (Index i = i0; i < i1; ++i) {
             const Real xs = x[2 * i], ys = x[2 * i + 1];
             const Index lb = m_long_start[static_cast<std::size_t>(i)], le = m_long_start[static_cast<std::size_t>(i) + 1];
 #ifdef VDWDROP_PAIR_LANES
-            const Vec2 a = uniform_mass ? cohesive_row_lanes<K, true>(x, m, vl_j + lb, le - lb, xs, ys, ihl, rl2, long_pairs)
-                                        : cohesive_row_lanes<K, false>(x, m, vl_j + lb, le - lb, xs, ys, ihl, rl2, long_pairs);
+            const Vec2 a = uniform_mass ? cohesive_row_lanes<K, true>(x, m, vl_j + lb, le - lb, xs, ys, ihl)
+                                        : cohesive_row_lanes<K, false>(x, m, vl_j + lb, le - lb, xs, ys, ihl);
             const Real ax = a.x(), ay = a.y();
 #else
             Real ax = 0, ay = 0;
-            Index nl = 0;
             if (uniform_mass) {
                 // The same sums with m_j = m_0 out of the gather (bitwise equal, as m_j == m_0). Two
                 // written-out loops on purpose: a shared generic lambda compiled to other roundings.
-#pragma omp simd reduction(+ : ax, ay, nl)
+#pragma omp simd reduction(+ : ax, ay)
                 for (Index p = lb; p < le; ++p) {
                     const std::int32_t j = vl_j[p];
                     const Real dx = xs - x[2 * j], dy = ys - x[2 * j + 1];
@@ -257,10 +247,9 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
                     const Real fl = m0 * Shape::df(r * ihl) * inv_r;
                     ax += fl * dx;
                     ay += fl * dy;
-                    nl += r2 < rl2;
                 }
             } else {
-#pragma omp simd reduction(+ : ax, ay, nl)
+#pragma omp simd reduction(+ : ax, ay)
                 for (Index p = lb; p < le; ++p) {
                     const std::int32_t j = vl_j[p];
                     const Real dx = xs - x[2 * j], dy = ys - x[2 * j + 1];
@@ -270,17 +259,47 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
                     const Real fl = m[j] * Shape::df(r * ihl) * inv_r;
                     ax += fl * dx;
                     ay += fl * dy;
-                    nl += r2 < rl2;
                 }
             }
-            long_pairs += nl;
 #endif
             m_acoh(i, 0) = gl * ax;
             m_acoh(i, 1) = gl * ay;
         }
     }
-    m_short_pairs = short_pairs;
-    if (cohesive) m_long_pairs = long_pairs;
+}
+
+Index Integrator::short_pairs() const
+{
+    // Pairs within 2h over the short list's real slots, at the current positions.
+    if (m_short_chunk.empty()) return 0;
+    const Real* x = m_drop.positions().data();
+    const Real rs2 = m_kernel.support() * m_kernel.support();
+    Index count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : count)
+    for (Index i = 0; i < m_drop.size(); ++i)
+        for (std::size_t p = short_first(i), pe = short_end(i); p < pe; p += kLanes) {
+            const std::int32_t j = m_short_j[p];
+            const Real dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
+            count += dx * dx + dy * dy < rs2;
+        }
+    return count;
+}
+
+Index Integrator::long_pairs() const
+{
+    // Pairs within 2H over the long list, at the current positions.
+    if (!m_long_valid) return 0;
+    const Real* x = m_drop.positions().data();
+    const Real rl2 = m_kernel_long.support() * m_kernel_long.support();
+    Index count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : count)
+    for (Index i = 0; i < m_drop.size(); ++i)
+        for (Index p = m_long_start[static_cast<std::size_t>(i)]; p < m_long_start[static_cast<std::size_t>(i) + 1]; ++p) {
+            const std::int32_t j = m_long_j[static_cast<std::size_t>(p)];
+            const Real dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
+            count += dx * dx + dy * dy < rl2;
+        }
+    return count;
 }
 
 Real Integrator::bare_sweep() const

@@ -125,6 +125,21 @@ TEST_CASE(lane_inverse_sqrt_within_two_ulp)
     CHECK(y[0] == 0.0 && y[7] == 0.0);
 }
 
+TEST_CASE(lane_reciprocal_within_two_ulp)
+{
+    // The heat term's 1/(r^2 + eps h^2) (PairLanes.h) against the correctly rounded 1/d.
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> exponent(-12, 12);
+    std::int64_t worst = 0;
+    for (int n = 0; n < 200000; ++n) {
+        double d[8], y[8];
+        for (double& v : d) v = std::pow(10.0, exponent(rng));
+        _mm512_storeu_pd(y, vdwdrop::lanes::reciprocal(_mm512_loadu_pd(d)));
+        for (int k = 0; k < 8; ++k) worst = std::max(worst, ulps_apart(y[k], 1 / d[k]));
+    }
+    CHECK(worst <= 2);
+}
+
 template <vdwdrop::KernelType K> void check_lane_shape()
 {
     // The lanes' f(R) and f'(R) against KernelShape<K> (Kernel.h): the same polynomials with other
@@ -150,6 +165,35 @@ TEST_CASE(lane_kernel_shapes_match_the_scalar_shapes)
     check_lane_shape<vdwdrop::KernelType::Hyperbolic>();
     check_lane_shape<vdwdrop::KernelType::CubicSpline>();
     check_lane_shape<vdwdrop::KernelType::WendlandC2>();
+}
+
+template <vdwdrop::KernelType K> double lane_gradient_factor_error(double h)
+{
+    // The lanes' f'(R)/r from r^2 and 1/r against KernelShape<K>::df(r/h)/r, times r: the error
+    // against the shape's scale |f'| <= 6, over r in (0, 2.2h) on both sides of R = 1 and 2.
+    using vdwdrop::KernelShape;
+    double worst = 0;
+    for (double r0 = 1e-3 * h; r0 < 2.2 * h; r0 += 8 * 1.37e-3 * h) {
+        double r2[8], y[8];
+        for (int k = 0; k < 8; ++k) r2[k] = (r0 + k * 1.37e-3 * h) * (r0 + k * 1.37e-3 * h);
+        const __m512d s = _mm512_loadu_pd(r2);
+        _mm512_storeu_pd(y, vdwdrop::lanes::Shape<K>::df_over_r(s, vdwdrop::lanes::inverse_sqrt(s), 1 / h));
+        for (int k = 0; k < 8; ++k) {
+            const double r = std::sqrt(r2[k]);
+            worst = std::max(worst, std::abs(y[k] - KernelShape<K>::df(r / h) / r) * r);
+            if (r >= 2 * h * (1 + 1e-15)) CHECK(y[k] == 0.0);
+        }
+    }
+    return worst;
+}
+
+TEST_CASE(lane_gradient_factor_matches_the_scalar_shape)
+{
+    for (double h : {1.35, 2.7, 0.4}) {
+        CHECK(lane_gradient_factor_error<vdwdrop::KernelType::Hyperbolic>(h) < 2e-14); // measured <= 6.8e-15
+        CHECK(lane_gradient_factor_error<vdwdrop::KernelType::CubicSpline>(h) < 2e-14); // measured <= 6.8e-15
+        CHECK(lane_gradient_factor_error<vdwdrop::KernelType::WendlandC2>(h) < 2e-14); // measured <= 6.8e-15
+    }
 }
 #endif
 
