@@ -19,7 +19,7 @@ free for --t-free; the fitted period and damping are printed beside the damped R
                                               [--work own|symmetric] [--eta 1] [--kgc] [--kgc-held]
                                               [--oscillate LAMBDA --t-free 300 [--free-density NAME]]
                                               [--shear 1.2,2,3,4,5] [--laplace 20,30,40,50,60]
-                                              [--workers 2]
+                                              [--spacing 0.75] [--dt DT] [--h H] [--workers 2]
 """
 
 import argparse
@@ -42,12 +42,14 @@ TREATMENTS = {
 
 def held_drop(args):
     name, start, n, t_end, report, extra, oscillate = args
+    d0 = extra["spacing"]
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     import vdwdrop
     from vdwdrop import analysis
     from vdwdrop.experiment import interior_density_and_radius
 
-    drop = vdwdrop.Drop.lattice(n, n, spacing=0.75, temperature=0.2)
+    # spacing d0 at the mass (d0 / 0.75)^2: the same density m / d0^2, h, H and total mass per area
+    drop = vdwdrop.Drop.lattice(n, n, spacing=d0, temperature=0.2, mass=(d0 / 0.75) ** 2)
     if start == "uniform":
         drop.density[:] = 1.0 / 0.75**2
     elif start == "plain":  # the plain sum, with its surface deficit (an unset density starts normalised)
@@ -58,6 +60,10 @@ def held_drop(args):
     kw.pop("free_density")
     kw.pop("late_damping")
     kw.pop("shear")
+    kw.pop("spacing")
+    for key in ("dt", "h"):  # the Integrator's defaults unless given
+        if kw[key] is None:
+            kw.pop(key)
     kgc_held = kw.pop("kgc_held")
     integ = vdwdrop.Integrator(drop, kgc=kgc_held, thermostat=0.2, damping=1.0, **kw)
     dt = integ.dt
@@ -86,7 +92,7 @@ def held_drop(args):
                 e.velocities[:] = 0
                 e.deform(lam)
                 # the summed densities of the sheared drop; the continuity density keeps the held drop's
-                row[dens] = float(_summed(e, dens).max())
+                row[dens] = float(_summed(e, dens, kw.get("h", 1.35)).max())
             row["held_max"] = float(drop.density.max())
             rows.append(row)
     if oscillate:
@@ -155,13 +161,17 @@ def main():
     ap.add_argument("--t-free", type=float, default=300.0)
     ap.add_argument("--free-density", choices=tuple(TREATMENTS), help="the free run's density treatment "
                     "(default: the held drop's), started from the held drop's density")
+    ap.add_argument("--spacing", type=float, default=0.75, help="lattice spacing d0, at particle mass "
+                    "(d0 / 0.75)^2 so that the density, h and H stay those of d0 = 0.75")
+    ap.add_argument("--dt", type=float, help="time step (default: the Integrator's)")
+    ap.add_argument("--h", type=float, help="short smoothing length (default: the Integrator's, 1.35)")
     ap.add_argument("--json", help="also write the rows here")
     ap.add_argument("--laplace", help="comma-separated lattice sizes: held drops of the first treatment and "
                     "start, each reported at the last report time, and Laplace's fit P = sigma / R + c over them")
     a = ap.parse_args()
     report = [float(t) for t in a.report.split(",") if float(t) <= a.t_end]
     extra = dict(work=a.work, eta=a.eta, kgc=a.kgc, free_density=a.free_density, late_damping=a.late_damping,
-                 kgc_held=a.kgc_held, shear=[float(v) for v in a.shear.split(",")] if a.shear else None)
+                 kgc_held=a.kgc_held, spacing=a.spacing, dt=a.dt, h=a.h, shear=[float(v) for v in a.shear.split(",")] if a.shear else None)
     osc = (a.oscillate, a.t_free) if a.oscillate else None
     jobs = [(t, s, a.n, a.t_end, report, extra, osc) for t in a.treatments.split(",") for s in a.starts.split(",")]
     if a.laplace:

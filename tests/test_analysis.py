@@ -96,3 +96,14 @@ def test_laplace_fit_recovers_sigma_from_synthetic_drops():
     assert abs(fit["offset"] - c) < 4 * fit["offset_err"]
     with pytest.raises(ValueError, match="three drops"):
         analysis.laplace_fit(R[:2], dp[:2])
+
+
+def test_richardson_extrapolation_recovers_order_and_limit():
+    d = np.array([0.75, 0.528, 0.375])
+    fit = analysis.richardson_extrapolation(d, 176.0 - 12.0 * d**2.3)
+    assert fit["order"] == pytest.approx(2.3, rel=1e-9)
+    assert fit["limit"] == pytest.approx(176.0, rel=1e-12)
+    with pytest.raises(ValueError, match="monotonically"):
+        analysis.richardson_extrapolation(d, [1.0, 2.0, 1.5])
+    with pytest.raises(ValueError, match="spacings"):
+        analysis.richardson_extrapolation(d[::-1], [1.0, 2.0, 3.0])

@@ -241,3 +241,35 @@ def laplace_fit(radius, pressure_jump, pressure_err=None):
     coef, cov = np.polyfit(1.0 / R, dp, 1, w=w, cov="unscaled" if w is not None else True)
     err = np.sqrt(np.diag(cov))
     return {"sigma": float(coef[0]), "sigma_err": float(err[0]), "offset": float(coef[1]), "offset_err": float(err[1])}
+
+
+def richardson_extrapolation(spacing, values):
+    """Order of convergence and limit of three results at three resolutions.
+
+    Solves f_k = f_0 + C d_k^p for (f_0, C, p) through the three points (d_k, f_k): p from
+    (f_1 - f_2) / (f_2 - f_3) = (d_1^p - d_2^p) / (d_2^p - d_3^p) by bisection on p in (0.05, 10),
+    which needs the differences to have one sign (monotone convergence). Returns order p, limit f_0
+    and the finest result's distance from it.
+    """
+    d = np.asarray(spacing, dtype=float)
+    f = np.asarray(values, dtype=float)
+    if d.shape != (3,) or f.shape != (3,) or not np.all(np.diff(d) < 0) or d[-1] <= 0:
+        raise ValueError("richardson_extrapolation needs three positive spacings, coarsest first, and three values")
+    a, b = f[0] - f[1], f[1] - f[2]
+    if a == 0 or b == 0 or (a > 0) != (b > 0):
+        raise ValueError(f"the values {f.tolist()} do not converge monotonically: no order of convergence")
+    ratio = a / b
+
+    def excess(p):
+        return (d[0] ** p - d[1] ** p) / (d[1] ** p - d[2] ** p) - ratio
+
+    lo, hi = 0.05, 10.0
+    if excess(lo) > 0 or excess(hi) < 0:
+        raise ValueError(f"the differences' ratio {ratio:.4g} implies an order of convergence outside (0.05, 10)")
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if excess(mid) < 0 else (lo, mid)
+    p = 0.5 * (lo + hi)
+    C = b / (d[1] ** p - d[2] ** p)
+    limit = float(f[2] - C * d[2] ** p)
+    return {"order": float(p), "limit": limit, "finest_minus_limit": float(f[2] - limit)}
