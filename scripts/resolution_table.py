@@ -10,6 +10,7 @@ convergence and limit of sigma, the period and the damping (`analysis.richardson
 
 import argparse
 import json
+import math
 
 from vdwdrop import analysis
 
@@ -20,7 +21,7 @@ def drop_row(d0, path):
     free = [r for r in rows if r["t"] == -1][0]
     if free.get("failure"):
         raise SystemExit(f"{path}: the free run failed: {free['failure']}")
-    n = round(3.141592653589793 * held["R"] ** 2 * held["rho_in"] / (d0 / 0.75) ** 2)  # total mass / particle mass
+    n = round(math.pi * held["R"] ** 2 * held["rho_in"] / (d0 / 0.75) ** 2)  # total mass / particle mass
     return dict(d0=d0, R=held["R"], N=n, sigma=held["PR_label"], period=free["period"],
                 theory=free["theory_period"], damping=free["damping"], gamma2=free["gamma2"])
 

@@ -106,20 +106,28 @@ std::int64_t ulps_apart(double a, double b)
 }
 } // namespace
 
-TEST_CASE(lane_inverse_sqrt_within_two_ulp)
+//! The largest distance in ulp between a lane function and the correctly rounded `exact`, over
+//! 200 000 eight-lane vectors of values 10^(-12 ... 12).
+template <class Lane, class Exact> std::int64_t worst_ulps(Lane lane, Exact exact, std::uint64_t seed)
 {
-    // The pair pass's 1/r (PairLanes.h) against the correctly rounded 1 / sqrt(s), over the range
-    // of squared pair distances and beyond; 0 for s = 0.
-    std::mt19937_64 rng(7);
+    std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> exponent(-12, 12);
     std::int64_t worst = 0;
     for (int n = 0; n < 200000; ++n) {
         double s[8], y[8];
         for (double& v : s) v = std::pow(10.0, exponent(rng));
-        _mm512_storeu_pd(y, vdwdrop::lanes::inverse_sqrt(_mm512_loadu_pd(s)));
-        for (int k = 0; k < 8; ++k) worst = std::max(worst, ulps_apart(y[k], 1 / std::sqrt(s[k])));
+        _mm512_storeu_pd(y, lane(_mm512_loadu_pd(s)));
+        for (int k = 0; k < 8; ++k) worst = std::max(worst, ulps_apart(y[k], exact(s[k])));
     }
-    CHECK(worst <= 2);
+    return worst;
+}
+
+TEST_CASE(lane_inverse_sqrt_within_two_ulp)
+{
+    // The pair pass's 1/r (PairLanes.h) against the correctly rounded 1 / sqrt(s), over the range
+    // of squared pair distances and beyond; 0 for s = 0.
+    CHECK(worst_ulps([](__m512d s) { return vdwdrop::lanes::inverse_sqrt(s); },
+                     [](double s) { return 1 / std::sqrt(s); }, 7) <= 2);
     double zero[8] = {}, y[8];
     _mm512_storeu_pd(y, vdwdrop::lanes::inverse_sqrt(_mm512_loadu_pd(zero)));
     CHECK(y[0] == 0.0 && y[7] == 0.0);
@@ -128,16 +136,7 @@ TEST_CASE(lane_inverse_sqrt_within_two_ulp)
 TEST_CASE(lane_reciprocal_within_two_ulp)
 {
     // The heat term's 1/(r^2 + eps h^2) (PairLanes.h) against the correctly rounded 1/d.
-    std::mt19937_64 rng(11);
-    std::uniform_real_distribution<double> exponent(-12, 12);
-    std::int64_t worst = 0;
-    for (int n = 0; n < 200000; ++n) {
-        double d[8], y[8];
-        for (double& v : d) v = std::pow(10.0, exponent(rng));
-        _mm512_storeu_pd(y, vdwdrop::lanes::reciprocal(_mm512_loadu_pd(d)));
-        for (int k = 0; k < 8; ++k) worst = std::max(worst, ulps_apart(y[k], 1 / d[k]));
-    }
-    CHECK(worst <= 2);
+    CHECK(worst_ulps([](__m512d d) { return vdwdrop::lanes::reciprocal(d); }, [](double d) { return 1 / d; }, 11) <= 2);
 }
 
 template <vdwdrop::KernelType K> void check_lane_shape()
