@@ -206,7 +206,7 @@ void write_run(const Options& o, Drop drop, Real density)
                   "[model]\nkernel = \"%s\"\nh = %.17g\nH = %.17g\neta = %.17g\ndt = %.17g\n\n"
                   "[experiment]\naspect_ratio = %.17g\nt_end = %.17g\n",
                   p.kernel.c_str(), p.h, p.H, p.eta, p.dt, o.aspect_ratio, double(o.steps) * p.dt);
-    H5Writer w(o.output, {{"vdwdrop_version", b.version}, {"compiler", b.compiler}, {"flags", b.flags},
+    H5Writer w(o.output, {{"vdwdrop_version", b.version}, {"compiler", b.compiler}, {"flags", b.flags}, {"pair_lanes", b.pair_lanes},
                           {"git_commit", ""}, {"config_json", json}, {"config_toml", toml}},
                get_num_threads(), n);
     w.write_equilibrium(drop, {{"time", 0.0}, {"interior_density", density}, {"radius", R}});
@@ -346,7 +346,7 @@ int main(int argc, char** argv)
                     "\"step_over_bare_floor\": %.4g, \"seconds_divider_floor\": %.6g, \"step_over_divider_floor\": %.4g, "
                     "\"seconds_energy\": %.6g, \"seconds_verlet_build\": %.6g, "
                     "\"phase_share\": {\"neighbours\": %.4f, \"pairs_and_cohesive\": %.4f, \"density\": %.4f, \"force\": %.4f, \"integration\": %.4f}, \"list_rebuilds\": %lld, \"short_list_rebuilds\": %lld, "
-                    "\"version\": \"%s\", \"compiler\": \"%s\", \"flags\": \"%s\", \"checksum\": %.6g}\n",
+                    "\"version\": \"%s\", \"compiler\": \"%s\", \"flags\": \"%s\", \"pair_lanes\": \"%s\", \"checksum\": %.6g}\n",
                     (long long)n, get_num_threads(), o.cohesive_every, o.repetitions, (long long)o.steps, o.kernel.c_str(), o.index_order.c_str(),
                     (long long)short_pairs, (long long)long_pairs, t_build, t_sum_short, t_sum_long,
                     double(short_pairs) / t_sum_short, double(long_pairs) / t_sum_long, t_bare_short, t_bare_long, floor_step,
@@ -358,7 +358,7 @@ int main(int argc, char** argv)
                     t_steps > 0 ? ph.neighbours / t_steps : 0.0, t_steps > 0 ? ph.pairs / t_steps : 0.0,
                     t_steps > 0 ? ph.density / t_steps : 0.0, t_steps > 0 ? ph.force / t_steps : 0.0,
                     t_steps > 0 ? ph.integration / t_steps : 0.0, (long long)integ.list_rebuilds(), (long long)integ.short_list_rebuilds(), b.version.c_str(), b.compiler.c_str(),
-                    b.flags.c_str(), sink + rho.sum());
+                    b.flags.c_str(), b.pair_lanes.c_str(), sink + rho.sum());
         if (!o.output.empty()) {
             write_run(o, lattice_disc(o.particles, 1.894427, o.index_order), 1.894427);
             std::fprintf(stderr, "vdwdrop-bench: wrote %s\n", o.output.c_str());

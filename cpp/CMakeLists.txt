@@ -22,9 +22,9 @@ check_cxx_compiler_flag("-mtune-ctrl=use_gather_4parts,use_gather" VDWDROP_HAS_T
 if(VDWDROP_HAS_TUNE_GATHER)
   set_source_files_properties(vdwdrop/DensityTreatment.cc vdwdrop/ForcePass.cc vdwdrop/Observables.cc PROPERTIES COMPILE_OPTIONS "-mtune-ctrl=use_gather_4parts,use_gather")
 endif()
-# The AVX-512 pair lanes (PairLanes.h) where the target has them; OFF builds the portable loops,
+# The pair lanes (PairLanes.h) where the target has AVX-512 or AVX2 with FMA; OFF builds the portable loops,
 # which `make test` also builds and tests.
-option(VDWDROP_PAIR_LANES "Use the AVX-512 pair lanes where the target has AVX-512" ON)
+option(VDWDROP_PAIR_LANES "Use the pair lanes where the target has AVX-512 or AVX2 with FMA" ON)
 if(NOT VDWDROP_PAIR_LANES)
   target_compile_definitions(vdwdrop_core PUBLIC VDWDROP_PORTABLE_PAIRS)
 endif()

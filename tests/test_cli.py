@@ -36,7 +36,7 @@ def test_run_writes_every_documented_dataset(run_dir):
         assert (run_dir / name).stat().st_size > 0, name
     with h5py.File(h5, "r") as f:
         assert f.attrs["schema"] == io.SCHEMA and f.attrs["status"] == "completed"
-        for key in ("vdwdrop_version", "git_commit", "compiler", "flags", "threads", "started", "finished", "config_toml"):
+        for key in ("vdwdrop_version", "git_commit", "compiler", "flags", "pair_lanes", "threads", "started", "finished", "config_toml"):
             assert key in f.attrs
         for name in io.TIMESERIES:
             assert f["timeseries"][name].shape[0] >= 30 // 0.1, name

@@ -24,6 +24,7 @@ PYBIND11_MODULE(_core, m)
         d["version"] = b.version;
         d["compiler"] = b.compiler;
         d["flags"] = b.flags;
+        d["pair_lanes"] = b.pair_lanes;
         return d;
-    }, "Version, compiler and flags the C++ core was built with.");
+    }, "Version, compiler, flags and pair arithmetic (\"AVX-512\", \"AVX2\" or \"portable\") the C++ core was built with.");
 }

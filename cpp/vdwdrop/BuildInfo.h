@@ -7,6 +7,7 @@
 namespace vdwdrop {
 struct BuildInfo {
     std::string version, compiler, flags;
+    std::string pair_lanes; //!< "AVX-512", "AVX2" or "portable": the pair pass's arithmetic (PairLanes.h)
 };
 BuildInfo build_info();
 } // namespace vdwdrop

@@ -2,6 +2,7 @@
 //! \brief The force pass: momentum, continuity, work and heat terms over the short list (physics.md section 3).
 #include "vdwdrop/Integrator.h"
 #include "vdwdrop/IntegratorDetail.h"
+#include "vdwdrop/PairLanes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -74,6 +75,51 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
         inv_rhoi[k] = inv_rho[i];
     }
     Real ax[kLanes] = {}, ay[kLanes] = {}, de[kLanes] = {}, drho[kLanes] = {};
+#ifdef VDWDROP_LANES_AVX2
+    // GCC leaves the row loop below scalar for AVX2: the same terms, in the same order and with
+    // the same fused multiply-adds, eight rows at a time by hand (PairLanes.h).
+    {
+        using namespace lanes;
+        const V l0 = load(li[0]), l1 = load(li[1]), l2 = load(li[2]), l3 = load(li[3]);
+        const V p0 = load(pi[0]), p1 = load(pi[1]), p2 = load(pi[2]), p3 = load(pi[3]);
+        const V vux = load(uix), vuy = load(uiy), vT = load(Ti), vrho = load(rhoi), vinv_rho = load(inv_rhoi);
+        const V half = splat(0.5);
+        V vax = zero(), vay = zero(), vde = zero(), vdrho = zero();
+        for (Index s = 0; s < slots; ++s) {
+            const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
+            const Neighbours nb = neighbours(nb_j + row);
+            const V gx = load(nb_gx + row), gy = load(nb_gy + row);
+            V Gx = gx, Gy = gy;
+            if constexpr (Kgc) {
+                const V l00 = mul(half, add(l0, gather_strided<4>(nb, Lp))), l10 = mul(half, add(l1, gather_strided<4>(nb, Lp + 1)));
+                const V l01 = mul(half, add(l2, gather_strided<4>(nb, Lp + 2))), l11 = mul(half, add(l3, gather_strided<4>(nb, Lp + 3)));
+                Gx = fmadd(l00, gx, mul(l01, gy));
+                Gy = fmadd(l10, gx, mul(l11, gy));
+            }
+            const V p00 = add(p0, gather_strided<4>(nb, Pp)), p10 = add(p1, gather_strided<4>(nb, Pp + 1));
+            const V p11 = add(p3, gather_strided<4>(nb, Pp + 3));
+            const V PGx = fmadd(p00, Gx, mul(p10, Gy)), PGy = fmadd(p10, Gx, mul(p11, Gy));
+            const V mj = UniformMass ? splat(m[0]) : gather(nb, m);
+            V ujx, ujy;
+            gather_xy(nb, u, ujx, ujy);
+            const V uxij = sub(vux, ujx), uyij = sub(vuy, ujy);
+            vax = fmadd(mj, PGx, vax);
+            vay = fmadd(mj, PGy, vay);
+            vdrho = fmadd(mj, fmadd(uxij, Gx, mul(uyij, Gy)), vdrho);
+            const V work = own_work ? fmadd(negate(mj), fmadd(uxij, fmadd(p0, Gx, mul(p2, Gy)), mul(uyij, fmadd(p1, Gx, mul(p3, Gy)))), vde)
+                                    : fmadd(negate(mul(half, mj)), fmadd(uxij, PGx, mul(uyij, PGy)), vde);
+            // heat_flux(kappa2, mj, heat, Ti, Tj, 1/rho_i, 1/rho_j), its last product fused with the sum.
+            const V heat = load(nb_heat + row), inv_rhoj = gather(nb, inv_rho);
+            vde = fmadd(mul(mul(mul(splat(kappa2), mj), negate(heat)), sub(gather(nb, T), vT)), mul(vinv_rho, inv_rhoj), work);
+            if constexpr (Diffusion)
+                vdrho = fmadd(mul(mul(mul(splat(diffusion), sub(gather(nb, rho), vrho)), negate(heat)), mj), inv_rhoj, vdrho);
+        }
+        store(ax, vax);
+        store(ay, vay);
+        store(de, vde);
+        store(drho, vdrho);
+    }
+#else
     for (Index s = 0; s < slots; ++s) {
         const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
 #pragma omp simd
@@ -116,6 +162,7 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
             if constexpr (Diffusion) drho[k] += diffusion * (rho[j] - rhoi[k]) * (-heat) * mj * inv_rho[j];
         }
     }
+#endif
     for (Index k = 0; k < kLanes && i0 + k < n; ++k) {
         const Index i = i0 + k;
         m_d.acceleration(i, 0) = ax[k] + m_acoh(i, 0);

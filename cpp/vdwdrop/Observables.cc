@@ -176,14 +176,15 @@ Real cohesive_shape_sum(const Real* x, const Real* m, const std::int32_t* j_of, 
 {
     using namespace lanes;
     const V xi = splat(xs), yi = splat(ys);
-    V sum = _mm512_setzero_pd();
+    V sum = zero();
+    std::int32_t tail[8];
     for (Index p = 0; p < count; p += 8) {
-        const auto [live, j, dx, dy] = row_slots(x, j_of, p, count, xi, yi);
-        const V R = _mm512_mul_pd(_mm512_sqrt_pd(_mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy))), splat(inv_h));
-        const V mj = UniformMass ? splat(m[0]) : _mm512_mask_i32gather_pd(splat(0), live, j, m, 8);
-        sum = _mm512_mask3_fmadd_pd(mj, Shape<K>::f(R), sum, live);
+        const RowSlots slots = row_slots(x, j_of, p, count, xi, yi, tail);
+        const V R = mul(sqrt(fmadd(slots.dx, slots.dx, mul(slots.dy, slots.dy))), splat(inv_h));
+        const V mj = UniformMass ? splat(m[0]) : row_masses(slots, m);
+        sum = fmadd_where(slots.live, mj, Shape<K>::f(R), sum);
     }
-    return _mm512_reduce_add_pd(sum);
+    return reduce_add(sum);
 }
 } // namespace
 #endif

@@ -27,39 +27,40 @@ inline void short_slot_lanes(const Real* x, const std::int32_t* j_of, lanes::V x
                              RowSums& sums) noexcept
 {
     using namespace lanes;
-    const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j_of));
-    const __m256i j2 = _mm256_slli_epi32(j, 1);
-    const V dx = _mm512_sub_pd(xi, _mm512_mask_i32gather_pd(_mm512_setzero_pd(), Mask(0xFF), j2, x, 8));
-    const V dy = _mm512_sub_pd(yi, _mm512_mask_i32gather_pd(_mm512_setzero_pd(), Mask(0xFF), j2, x + 1, 8));
-    const V r2 = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
+    const Neighbours nb = neighbours(j_of);
+    V xj, yj;
+    gather_xy(nb, x, xj, yj);
+    const V dx = sub(xi, xj), dy = sub(yi, yj);
+    const V r2 = fmadd(dx, dx, mul(dy, dy));
     const V inv_r = inverse_sqrt(r2); // coincident particles exert no gradient
-    const V f = _mm512_mul_pd(splat(gs), Shape<K>::df_over_r(r2, inv_r, ihs));
-    const V gx = _mm512_mul_pd(f, dx), gy = _mm512_mul_pd(f, dy);
-    _mm512_storeu_pd(dx_out, dx);
-    _mm512_storeu_pd(dy_out, dy);
+    const V f = mul(splat(gs), Shape<K>::df_over_r(r2, inv_r, ihs));
+    const V gx = mul(f, dx), gy = mul(f, dy);
+    store(dx_out, dx);
+    store(dy_out, dy);
     if constexpr (Weights) {
-        const V R = _mm512_mul_pd(_mm512_mul_pd(r2, inv_r), splat(ihs));
-        _mm512_storeu_pd(w_out, _mm512_mul_pd(splat(ws), Shape<K>::f(R)));
+        const V R = mul(mul(r2, inv_r), splat(ihs));
+        store(w_out, mul(splat(ws), Shape<K>::f(R)));
     }
-    _mm512_storeu_pd(gx_out, gx);
-    _mm512_storeu_pd(gy_out, gy);
-    _mm512_storeu_pd(heat_out, _mm512_mul_pd(_mm512_fmadd_pd(dx, gx, _mm512_mul_pd(dy, gy)),
-                                             reciprocal(_mm512_add_pd(r2, splat(reg)))));
+    store(gx_out, gx);
+    store(gy_out, gy);
+    store(heat_out, mul(fmadd(dx, gx, mul(dy, gy)), reciprocal(add(r2, splat(reg)))));
     if constexpr (Density) {
-        const V Vj = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), Mask(0xFF), j, V_of, 8);
-        const V xjx = _mm512_xor_pd(dx, splat(-0.0)), xjy = _mm512_xor_pd(dy, splat(-0.0));
-        const V Vgx = _mm512_mul_pd(Vj, gx), Vgy = _mm512_mul_pd(Vj, gy);
-        sums.a00 = _mm512_fmadd_pd(Vgx, xjx, sums.a00);
-        sums.a01 = _mm512_fmadd_pd(Vgx, xjy, sums.a01);
-        sums.a10 = _mm512_fmadd_pd(Vgy, xjx, sums.a10);
-        sums.a11 = _mm512_fmadd_pd(Vgy, xjy, sums.a11);
-        const V ujx = _mm512_sub_pd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), Mask(0xFF), j2, u, 8), uix);
-        const V ujy = _mm512_sub_pd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), Mask(0xFF), j2, u + 1, 8), uiy);
-        const V Vux = _mm512_mul_pd(Vj, ujx), Vuy = _mm512_mul_pd(Vj, ujy);
-        sums.b00 = _mm512_fmadd_pd(Vux, gx, sums.b00);
-        sums.b01 = _mm512_fmadd_pd(Vux, gy, sums.b01);
-        sums.b10 = _mm512_fmadd_pd(Vuy, gx, sums.b10);
-        sums.b11 = _mm512_fmadd_pd(Vuy, gy, sums.b11);
+        const V Vj = gather(nb, V_of);
+        const V xjx = negate(dx), xjy = negate(dy);
+        const V Vgx = mul(Vj, gx), Vgy = mul(Vj, gy);
+        sums.a00 = fmadd(Vgx, xjx, sums.a00);
+        sums.a01 = fmadd(Vgx, xjy, sums.a01);
+        sums.a10 = fmadd(Vgy, xjx, sums.a10);
+        sums.a11 = fmadd(Vgy, xjy, sums.a11);
+        V ujx, ujy;
+        gather_xy(nb, u, ujx, ujy);
+        ujx = sub(ujx, uix);
+        ujy = sub(ujy, uiy);
+        const V Vux = mul(Vj, ujx), Vuy = mul(Vj, ujy);
+        sums.b00 = fmadd(Vux, gx, sums.b00);
+        sums.b01 = fmadd(Vux, gy, sums.b01);
+        sums.b10 = fmadd(Vuy, gx, sums.b10);
+        sums.b11 = fmadd(Vuy, gy, sums.b11);
     }
 }
 
@@ -71,18 +72,20 @@ inline Vec2 cohesive_row_lanes(const Real* x, const Real* m, const std::int32_t*
 {
     using namespace lanes;
     const V xi = splat(xs), yi = splat(ys);
-    V ax = _mm512_setzero_pd(), ay = _mm512_setzero_pd();
+    V ax = zero(), ay = zero();
+    std::int32_t tail[8];
     for (Index p = 0; p < count; p += 8) {
         // Dead lanes have dx = dy = 0, so they add exact zeros.
-        const auto [live, j, dx, dy] = row_slots(x, j_of, p, count, xi, yi);
-        const V r2 = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
+        const RowSlots slots = row_slots(x, j_of, p, count, xi, yi, tail);
+        const V dx = slots.dx, dy = slots.dy;
+        const V r2 = fmadd(dx, dx, mul(dy, dy));
         const V inv_r = inverse_sqrt(r2);
-        const V mj = UniformMass ? splat(m[0]) : _mm512_mask_i32gather_pd(splat(0), live, j, m, 8);
-        const V fl = _mm512_mul_pd(mj, Shape<K>::df_over_r(r2, inv_r, ihl));
-        ax = _mm512_fmadd_pd(fl, dx, ax);
-        ay = _mm512_fmadd_pd(fl, dy, ay);
+        const V mj = UniformMass ? splat(m[0]) : row_masses(slots, m);
+        const V fl = mul(mj, Shape<K>::df_over_r(r2, inv_r, ihl));
+        ax = fmadd(fl, dx, ax);
+        ay = fmadd(fl, dy, ay);
     }
-    return Vec2(_mm512_reduce_add_pd(ax), _mm512_reduce_add_pd(ay));
+    return Vec2(reduce_add(ax), reduce_add(ay));
 }
 #endif
 } // namespace
@@ -131,10 +134,10 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
             yi[k] = x[2 * i + 1];
         }
 #ifdef VDWDROP_PAIR_LANES
-        const lanes::V xv = _mm512_loadu_pd(xi), yv = _mm512_loadu_pd(yi);
+        const lanes::V xv = lanes::load(xi), yv = lanes::load(yi);
         const Real* u = m_drop.velocities().data();
         const Real* V_of = m_V.data();
-        lanes::V uix = _mm512_setzero_pd(), uiy = uix;
+        lanes::V uix = lanes::zero(), uiy = uix;
         if (mode.density) {
             Real ux[kLanes], uy[kLanes];
             for (Index k = 0; k < kLanes; ++k) {
@@ -142,10 +145,10 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
                 ux[k] = u[2 * i];
                 uy[k] = u[2 * i + 1];
             }
-            uix = _mm512_loadu_pd(ux);
-            uiy = _mm512_loadu_pd(uy);
+            uix = lanes::load(ux);
+            uiy = lanes::load(uy);
         }
-        const lanes::V zero = _mm512_setzero_pd();
+        const lanes::V zero = lanes::zero();
         RowSums sums{zero, zero, zero, zero, zero, zero, zero, zero};
         for (Index s = 0; s < slots; ++s) {
             const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
@@ -161,14 +164,14 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
         }
         if (mode.density) {
             alignas(64) Real a[4][kLanes], b[4][kLanes];
-            _mm512_store_pd(a[0], sums.a00);
-            _mm512_store_pd(a[1], sums.a01);
-            _mm512_store_pd(a[2], sums.a10);
-            _mm512_store_pd(a[3], sums.a11);
-            _mm512_store_pd(b[0], sums.b00);
-            _mm512_store_pd(b[1], sums.b01);
-            _mm512_store_pd(b[2], sums.b10);
-            _mm512_store_pd(b[3], sums.b11);
+            lanes::store_aligned(a[0], sums.a00);
+            lanes::store_aligned(a[1], sums.a01);
+            lanes::store_aligned(a[2], sums.a10);
+            lanes::store_aligned(a[3], sums.a11);
+            lanes::store_aligned(b[0], sums.b00);
+            lanes::store_aligned(b[1], sums.b01);
+            lanes::store_aligned(b[2], sums.b10);
+            lanes::store_aligned(b[3], sums.b11);
             for (Index k = 0; k < kLanes && i0 + k < n; ++k) {
                 Mat2 A, B;
                 A << a[0][k], a[1][k], a[2][k], a[3][k];

@@ -77,7 +77,7 @@ def _cmd_info(args):
     print(f"{run.path}: {a.get('schema')} written by vdwdrop {a.get('vdwdrop_version')} ({a.get('writer', 'python')})")
     print(f"  status {a.get('status')}, started {a.get('started')}, finished {a.get('finished') or '-'}")
     print(f"  git {a.get('git_commit') or 'unknown'}, {a.get('compiler')}, threads {a.get('threads')}")
-    print(f"  flags {a.get('flags')}")
+    print(f"  flags {a.get('flags')}, pair arithmetic {a.get('pair_lanes', 'unknown')}")
     n = run.frames['positions'].shape[1] if run.n_frames else (len(run.equilibrium.get('mass', [])) or '?')
     t = ts.get("time", [])
     print(f"  particles {n}, samples {len(t)}" + (f" (t = {t[0]:.3g} .. {t[-1]:.3g})" if len(t) else ""))

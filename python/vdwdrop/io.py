@@ -146,6 +146,7 @@ class RunWriter:
             a["git_commit"] = git_commit()
             a["compiler"] = b["compiler"]
             a["flags"] = b["flags"]
+            a["pair_lanes"] = b["pair_lanes"]
             a["threads"] = get_num_threads()
             a["started"] = _now()
             a["finished"] = ""

@@ -116,7 +116,7 @@ template <class Lane, class Exact> std::int64_t worst_ulps(Lane lane, Exact exac
     for (int n = 0; n < 200000; ++n) {
         double s[8], y[8];
         for (double& v : s) v = std::pow(10.0, exponent(rng));
-        _mm512_storeu_pd(y, lane(_mm512_loadu_pd(s)));
+        vdwdrop::lanes::store(y, lane(vdwdrop::lanes::load(s)));
         for (int k = 0; k < 8; ++k) worst = std::max(worst, ulps_apart(y[k], exact(s[k])));
     }
     return worst;
@@ -126,17 +126,17 @@ TEST_CASE(lane_inverse_sqrt_within_two_ulp)
 {
     // The pair pass's 1/r (PairLanes.h) against the correctly rounded 1 / sqrt(s), over the range
     // of squared pair distances and beyond; 0 for s = 0.
-    CHECK(worst_ulps([](__m512d s) { return vdwdrop::lanes::inverse_sqrt(s); },
+    CHECK(worst_ulps([](vdwdrop::lanes::V s) { return vdwdrop::lanes::inverse_sqrt(s); },
                      [](double s) { return 1 / std::sqrt(s); }, 7) <= 2);
     double zero[8] = {}, y[8];
-    _mm512_storeu_pd(y, vdwdrop::lanes::inverse_sqrt(_mm512_loadu_pd(zero)));
+    vdwdrop::lanes::store(y, vdwdrop::lanes::inverse_sqrt(vdwdrop::lanes::load(zero)));
     CHECK(y[0] == 0.0 && y[7] == 0.0);
 }
 
 TEST_CASE(lane_reciprocal_within_two_ulp)
 {
     // The heat term's 1/(r^2 + eps h^2) (PairLanes.h) against the correctly rounded 1/d.
-    CHECK(worst_ulps([](__m512d d) { return vdwdrop::lanes::reciprocal(d); }, [](double d) { return 1 / d; }, 11) <= 2);
+    CHECK(worst_ulps([](vdwdrop::lanes::V d) { return vdwdrop::lanes::reciprocal(d); }, [](double d) { return 1 / d; }, 11) <= 2);
 }
 
 template <vdwdrop::KernelType K> void check_lane_shape()
@@ -148,8 +148,8 @@ template <vdwdrop::KernelType K> void check_lane_shape()
     for (double R0 = 0; R0 < 2.2; R0 += 8 * 1.37e-3) {
         double R[8], f[8], df[8];
         for (int k = 0; k < 8; ++k) R[k] = R0 + k * 1.37e-3;
-        _mm512_storeu_pd(f, vdwdrop::lanes::Shape<K>::f(_mm512_loadu_pd(R)));
-        _mm512_storeu_pd(df, vdwdrop::lanes::Shape<K>::df(_mm512_loadu_pd(R)));
+        vdwdrop::lanes::store(f, vdwdrop::lanes::Shape<K>::f(vdwdrop::lanes::load(R)));
+        vdwdrop::lanes::store(df, vdwdrop::lanes::Shape<K>::df(vdwdrop::lanes::load(R)));
         for (int k = 0; k < 8; ++k) {
             worst = std::max(worst, std::abs(f[k] - KernelShape<K>::f(R[k])));
             worst = std::max(worst, std::abs(df[k] - KernelShape<K>::df(R[k])));
@@ -175,8 +175,8 @@ template <vdwdrop::KernelType K> double lane_gradient_factor_error(double h)
     for (double r0 = 1e-3 * h; r0 < 2.2 * h; r0 += 8 * 1.37e-3 * h) {
         double r2[8], y[8];
         for (int k = 0; k < 8; ++k) r2[k] = (r0 + k * 1.37e-3 * h) * (r0 + k * 1.37e-3 * h);
-        const __m512d s = _mm512_loadu_pd(r2);
-        _mm512_storeu_pd(y, vdwdrop::lanes::Shape<K>::df_over_r(s, vdwdrop::lanes::inverse_sqrt(s), 1 / h));
+        const vdwdrop::lanes::V s = vdwdrop::lanes::load(r2);
+        vdwdrop::lanes::store(y, vdwdrop::lanes::Shape<K>::df_over_r(s, vdwdrop::lanes::inverse_sqrt(s), 1 / h));
         for (int k = 0; k < 8; ++k) {
             const double r = std::sqrt(r2[k]);
             worst = std::max(worst, std::abs(y[k] - KernelShape<K>::df(r / h) / r) * r);
