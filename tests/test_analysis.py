@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy import optimize
 
 import vdwdrop
 from vdwdrop import analysis, theory
@@ -72,6 +73,44 @@ def test_linear_theory_formulas():
     assert analysis.reynolds_number(rho, sigma, R, eta) == pytest.approx(math.sqrt(rho * sigma * R))
     assert analysis.equivalent_radius(2500, 1.894427) == pytest.approx(20.50, abs=0.01)
     assert theory.rayleigh_frequency(1.0, 1.0, 1.0, mode=3) == pytest.approx(math.sqrt(24))
+
+
+def test_viscous_normal_mode_limits():
+    # Weak viscosity: Rayleigh's frequency and Lamb's 4 nu / R^2, less a boundary-layer correction
+    # that shrinks as Oh^(1/2) (the same coefficient at two Ohnesorge numbers a decade apart).
+    sigma, rho, R = 3.4, 1.9, 20.0
+    w2, g2 = theory.rayleigh_frequency(sigma, rho, R), theory.viscous_damping(1.0, rho, R)
+    oh = lambda eta: eta / math.sqrt(rho * sigma * R)
+    coefficient = []
+    for eta in (1e-4, 1e-3):
+        gamma, omega = theory.viscous_normal_mode(sigma, rho, R, eta)
+        assert omega == pytest.approx(w2, rel=1e-5)
+        assert gamma == pytest.approx(g2 * eta, rel=1e-2)
+        coefficient.append((1 - gamma / (g2 * eta)) / math.sqrt(oh(eta)))
+    assert coefficient[0] == pytest.approx(coefficient[1], rel=0.01)
+    assert coefficient[0] > 0  # the surface layer lowers the damping
+    assert theory.viscous_normal_mode(sigma, rho, R, 0.0) == (0.0, pytest.approx(w2))
+    with pytest.raises(ValueError, match="sigma"):
+        theory.viscous_normal_mode(-1.0, rho, R, 1.0)
+    with pytest.raises(RuntimeError, match="overdamped"):
+        theory.viscous_normal_mode(1.0, 1.0, 1.0, 5.0)
+
+
+def test_viscous_normal_mode_tends_to_the_plane_viscous_surface():
+    # Large mode number n at fixed wavenumber k = n/R: Lamb's exact dispersion relation of capillary
+    # waves on a deep viscous liquid, (s + 2 nu k^2)^2 + sigma k^3 / rho = 4 nu^2 k^3 (k^2 + s/nu)^(1/2),
+    # an independent solution of the same boundary conditions.
+    nu, k = 0.05, 1.0
+    def plane(v):
+        s = complex(*v)
+        d = (s + 2 * nu * k * k) ** 2 + k**3 - 4 * nu * nu * k**3 * np.sqrt(k * k + s / nu)
+        return [d.real, d.imag]
+    sol = optimize.root(plane, [-2 * nu * k * k, 1.0])
+    gamma_plane, omega_plane = -sol.x[0], sol.x[1]
+    gamma, omega = theory.viscous_normal_mode(1.0, 1.0, 160 / k, nu, mode=160)
+    assert gamma == pytest.approx(gamma_plane, rel=0.01)
+    assert omega == pytest.approx(omega_plane, rel=0.001)
+    assert gamma_plane < 2 * nu * k * k  # 16 % below the potential-flow damping here
 
 
 def test_clustering_index_of_lattice_and_paired_lattice():

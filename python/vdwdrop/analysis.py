@@ -191,13 +191,23 @@ def reynolds_number(density, sigma, radius, eta):
 
 
 def linear_theory(sigma, density, radius, eta):
-    """Rayleigh frequency, viscous damping and damped period of the n = 2 mode (physics.md 8)."""
+    """Linear theory of the n = 2 mode (physics.md 8): the Rayleigh frequency, Lamb's weak-viscosity
+    damping 4 nu / R^2 and the damped period with it; and the exact normal mode of the viscous drop
+    (theory.viscous_normal_mode), its damping and period, nan where it is overdamped."""
+    nan = {"omega2": math.nan, "gamma2": math.nan, "period": math.nan, "mode_damping": math.nan, "mode_period": math.nan}
     if sigma <= 0:
-        return {"omega2": math.nan, "gamma2": math.nan, "period": math.nan}
+        return nan
+    try:
+        gamma, omega = theory.viscous_normal_mode(sigma, density, radius, eta)
+        mode_period = 2 * math.pi / omega
+    except RuntimeError:
+        gamma = mode_period = math.nan
     return {
         "omega2": theory.rayleigh_frequency(sigma, density, radius),
         "gamma2": theory.viscous_damping(eta, density, radius),
         "period": theory.linear_period(sigma, density, radius, eta),
+        "mode_damping": gamma,
+        "mode_period": mode_period,
     }
 
 

@@ -54,8 +54,9 @@ def analyze_run(h5_path, write=True) -> dict:
     res["reynolds"] = analysis.reynolds_number(rho, sigma_laplace, R, eta) if sigma_laplace > 0 else math.nan
     sf = res["sigma_from_frequency"]
     res["reynolds_from_frequency"] = analysis.reynolds_number(rho, sf, R, eta) if sf > 0 else math.nan
-    lin = analysis.linear_theory(sigma_laplace, rho, R, eta) if sigma_laplace > 0 else {"omega2": math.nan, "gamma2": math.nan, "period": math.nan}
+    lin = analysis.linear_theory(sigma_laplace if sigma_laplace > 0 else math.nan, rho, R, eta)
     res["linear_omega2"], res["linear_gamma2"], res["linear_period"] = lin["omega2"], lin["gamma2"], lin["period"]
+    res["mode_damping"], res["mode_period"] = lin["mode_damping"], lin["mode_period"]
     e = ts.get("total_energy", np.array([]))
     res["energy_drift"] = float((e[-1] - e[0]) / abs(e[0])) if len(e) > 1 else math.nan
     res["t_end"] = float(t[-1]) if len(t) else math.nan
@@ -90,6 +91,7 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
         f"{f('sigma_from_frequency', '{:.3g}')} (Re = {f('reynolds_from_frequency', '{:.3g}')})",
         f"linear theory (Laplace sigma): period {f('linear_period', '{:.2f}')}, damping {f('linear_gamma2', '{:.5f}')}; "
         f"Re = {f('reynolds', '{:.3g}')}",
+        f"exact viscous normal mode (Laplace sigma): period {f('mode_period', '{:.2f}')}, damping {f('mode_damping', '{:.5f}')}",
         f"energy drift: {f('energy_drift', '{:.2e}')} (relative, over the free run)",
     ]
     if not res.get("fit_ok", True):

@@ -13,7 +13,7 @@ import functools
 import math
 
 import numpy as np
-from scipy import optimize
+from scipy import optimize, special
 
 __all__ = [
     "vdw_pressure",
@@ -23,6 +23,7 @@ __all__ = [
     "rayleigh_frequency",
     "viscous_damping",
     "linear_period",
+    "viscous_normal_mode",
     "stability_limits",
 ]
 
@@ -107,6 +108,61 @@ def linear_period(sigma, rho, R, eta=0.0):
     if g >= w:
         return math.inf
     return 2.0 * math.pi / math.sqrt(w * w - g * g)
+
+
+def _normal_mode_determinant(s, oh, mode):
+    """Determinant of the linear boundary conditions of a free viscous 2D drop (see viscous_normal_mode),
+    in units R = rho = sigma = 1 (time sqrt(rho R^3 / sigma)), nu = Oh, the stream function's
+    amplitude scaled by I_n(qR) so that nothing overflows."""
+    n = mode
+    q = np.sqrt(s / oh)
+    g = (special.ive(n - 1, q) + special.ive(n + 1, q)) / (2 * special.ive(n, q))  # I_n'(q) / I_n(q)
+    m = np.array([
+        [n, 1j * n, -s],                                                        # kinematic: u_r = d zeta / dt
+        [2j * n * (n - 1), -(q * q + 2 * n * n - 2 * q * g), 0],                 # no tangential stress
+        [-s - 2 * oh * n * (n - 1), -2j * oh * n * (q * g - 1), -(n * n - 1)],    # normal stress = sigma kappa
+    ], dtype=complex)
+    return np.linalg.det(m)
+
+
+def viscous_normal_mode(sigma, rho, R, eta, mode=2):
+    """Exact damping rate and angular frequency of the n-th shape mode of a free 2D viscous drop.
+
+    The drop (incompressible, density rho, viscosity eta, surface tension sigma, radius R, no outer
+    fluid) linearised about the circle, with perturbations ~ exp(s t + i n theta): the velocity
+    u = grad phi + curl(psi z), phi = A r^n, psi = B I_n(q r) with q^2 = s / nu, and the surface
+    r = R + zeta. The kinematic condition s zeta = u_r(R), a free surface's zero tangential stress
+    and its normal stress -p + 2 eta du_r/dr = -sigma (n^2 - 1) zeta / R^2 (p = -rho s phi) have a
+    solution where their determinant vanishes; its root s = -gamma + i omega is found by continuation
+    in the Ohnesorge number Oh = eta / (rho sigma R)^(1/2) from the weak-viscosity mode.
+
+    For Oh -> 0 this gives omega -> rayleigh_frequency and gamma -> viscous_damping (4 nu / R^2 for
+    n = 2, Lamb's potential-flow estimate), less a boundary-layer correction of order Oh^(1/2): at
+    the paper's Re = 1/Oh = 11 the exact damping is 16 % below 4 nu / R^2 (docs/validation.md).
+    Returns (gamma, omega); raises ValueError for non-positive sigma, rho or R, or eta < 0, and
+    RuntimeError where the mode is overdamped (no oscillating root).
+    """
+    if sigma <= 0 or rho <= 0 or R <= 0 or eta < 0:
+        raise ValueError(f"viscous_normal_mode needs sigma, rho, R > 0 and eta >= 0 (got {sigma}, {rho}, {R}, {eta})")
+    if mode < 2:
+        raise ValueError(f"mode must be >= 2 (got {mode})")
+    tau = math.sqrt(rho * R**3 / sigma)
+    w0 = math.sqrt(mode * (mode**2 - 1))
+    oh_target = eta / math.sqrt(rho * sigma * R)
+    if oh_target == 0:
+        return 0.0, w0 / tau
+    g0 = 2 * mode * (mode - 1)  # gamma / Oh in these units for Oh -> 0
+    oh = min(oh_target, 1e-3)
+    s = complex(-g0 * oh, w0)
+    for oh in np.geomspace(oh, oh_target, 12):
+        def residual(v, oh=oh):
+            d = _normal_mode_determinant(complex(v[0], v[1]), oh, mode)
+            return [d.real, d.imag]
+        sol = optimize.root(residual, [s.real, s.imag], method="hybr", options={"xtol": 1e-13})
+        s = complex(sol.x[0], sol.x[1])
+        if not np.all(np.isfinite(sol.x)) or s.imag <= 1e-9 * w0:
+            raise RuntimeError(f"mode {mode} has no oscillating root at Oh = {oh:.4g} (overdamped near Oh = {oh_target:.4g})")
+    return -s.real / tau, s.imag / tau
 
 
 def stability_limits(rho, T, h=1.35, alpha=2.0, beta=0.5, k=1.0, xi=2.0, kappa=5.0, eta=1.0):
