@@ -195,7 +195,8 @@ def reproduce(outdir, quick=False, workers=None, log=print) -> str:
         lt = analysis.linear_theory(sigma, a["interior_density"], a["radius"], 1.0)
         lin_line = (f"measured period {_fmt(a.get('period'))} ± {_fmt(a.get('period_err'))}, damping "
                     f"{_fmt(a.get('damping'))} ± {_fmt(a.get('damping_err'))}; linear theory with the Laplace σ: "
-                    f"period {_fmt(lt['period'])}, damping γ₂ = {_fmt(lt['gamma2'])}; the measured frequency "
+                    f"period {_fmt(lt['period'])}, damping γ₂ = {_fmt(lt['gamma2'])}; the exact normal mode of the "
+                    f"viscous drop: period {_fmt(lt['mode_period'])}, damping {_fmt(lt['mode_damping'])}; the measured frequency "
                     f"implies σ = (ω² + γ²)ρR³/6 = {_fmt((a['omega'] ** 2 + a['damping'] ** 2) * a['interior_density'] * a['radius'] ** 3 / 6)}")
 
     lines = ["# Reproduction of Ma, Su, Liu & Meng (2015)", "",
