@@ -151,7 +151,6 @@ inline V negate(V a) noexcept
 }
 inline V sqrt(V a) noexcept { return {_mm256_sqrt_pd(a.lo), _mm256_sqrt_pd(a.hi)}; }
 inline Mask less(V a, V b) noexcept { return {_mm256_cmp_pd(a.lo, b.lo, _CMP_LT_OQ), _mm256_cmp_pd(a.hi, b.hi, _CMP_LT_OQ)}; }
-inline Mask greater(V a, V b) noexcept { return {_mm256_cmp_pd(a.lo, b.lo, _CMP_GT_OQ), _mm256_cmp_pd(a.hi, b.hi, _CMP_GT_OQ)}; }
 inline V blend(Mask m, V if_clear, V if_set) noexcept
 {
     return {_mm256_blendv_pd(if_clear.lo, if_set.lo, m.lo), _mm256_blendv_pd(if_clear.hi, if_set.hi, m.hi)};
@@ -166,19 +165,13 @@ inline Real reduce_add(V a) noexcept
     return _mm_cvtsd_f64(_mm_add_sd(t, _mm_unpackhi_pd(t, t)));
 }
 
-//! Eight neighbours j, read from memory: AVX2's gathers cost more than the loads they replace
-//! (bench/README.md), so base[j] is four scalar loads per half, and a pair (xy[2j], xy[2j + 1])
-//! one 16-byte load, transposed in registers.
+//! Eight neighbours j, read with plain loads rather than AVX2's gathers (several micro-operations
+//! per element): base[j] is four scalar loads per half, and a pair (xy[2j], xy[2j + 1]) one 16-byte
+//! load, transposed in registers.
 struct Neighbours {
     const std::int32_t* j;
 };
 inline Neighbours neighbours(const std::int32_t* j_of) noexcept { return {j_of}; }
-inline V gather(const Neighbours& n, const Real* base) noexcept
-{
-    const std::int32_t* j = n.j;
-    return {_mm256_set_pd(base[j[3]], base[j[2]], base[j[1]], base[j[0]]),
-            _mm256_set_pd(base[j[7]], base[j[6]], base[j[5]], base[j[4]])};
-}
 //! base[Stride j] in every lane (an entry of a per-particle record of Stride doubles).
 template <int Stride> inline V gather_strided(const Neighbours& n, const Real* base) noexcept
 {
@@ -186,6 +179,7 @@ template <int Stride> inline V gather_strided(const Neighbours& n, const Real* b
     return {_mm256_set_pd(base[Stride * j[3]], base[Stride * j[2]], base[Stride * j[1]], base[Stride * j[0]]),
             _mm256_set_pd(base[Stride * j[7]], base[Stride * j[6]], base[Stride * j[5]], base[Stride * j[4]])};
 }
+inline V gather(const Neighbours& n, const Real* base) noexcept { return gather_strided<1>(n, base); }
 //! (x, y) of four neighbours: rows (x0 y0 | x2 y2) and (x1 y1 | x3 y3), unpacked to (x0 x1 | x2 x3)
 //! and (y0 y1 | y2 y3).
 inline void gather_xy4(const std::int32_t* j, const Real* xy, __m256d& x, __m256d& y) noexcept
@@ -201,10 +195,10 @@ inline void gather_xy(const Neighbours& n, const Real* xy, V& x, V& y) noexcept
     gather_xy4(n.j + 4, xy, x.hi, y.hi);
 }
 
-//! The lanes k < live (1 <= live <= 8) as 32-bit masks.
+//! The lanes k < live (a tail: 1 <= live < 8) as 32-bit masks.
 inline __m256i first_lanes_32(Index live) noexcept
 {
-    return _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(live < 8 ? live : 8)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    return _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(live)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
 }
 //! s >= FLT_MIN, where the single-precision estimates hold: squared pair distances below
 //! 1.2e-38 count as coincident. (Above FLT_MAX the estimate is 0, and so the result: such a pair

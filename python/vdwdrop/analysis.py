@@ -195,7 +195,7 @@ def linear_theory(sigma, density, radius, eta):
     damping 4 nu / R^2 and the damped period with it; and the exact normal mode of the viscous drop
     (theory.viscous_normal_mode), its damping and period, nan where it is overdamped."""
     nan = {"omega2": math.nan, "gamma2": math.nan, "period": math.nan, "mode_damping": math.nan, "mode_period": math.nan}
-    if sigma <= 0:
+    if not sigma > 0:
         return nan
     try:
         gamma, omega = theory.viscous_normal_mode(sigma, density, radius, eta)
