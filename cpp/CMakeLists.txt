@@ -9,6 +9,7 @@ add_library(vdwdrop_core STATIC
   vdwdrop/PairPass.cc
   vdwdrop/DensityTreatment.cc
   vdwdrop/ForcePass.cc
+  vdwdrop/CohesiveCorrection.cc
   vdwdrop/TimeStepping.cc
   vdwdrop/Observables.cc
   vdwdrop/Threads.cc

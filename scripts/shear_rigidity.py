@@ -11,7 +11,7 @@ n = 2 mode's omega^2 (an elastic disc's strain energy 2 pi G R^2 e^2 beside the 
 3 pi sigma R e^2 / 2, over the kinetic pi rho R^4 e'^2 / 4), which the last column turns into a
 period with the exact viscous normal mode's omega (theory.viscous_normal_mode).
 
-    .venv/bin/python scripts/shear_rigidity.py RUN.h5 [--ratios 1.01,1.05,1.1,1.2,1.4] [--set h=1.8]
+    .venv/bin/python scripts/shear_rigidity.py RUN.h5 [--ratios 1.01,1.05,1.1,1.2,1.4] [--set h=1.8] [--set kgc=true]
 """
 
 import argparse
@@ -44,13 +44,13 @@ def main():
     p.add_argument("run", help="a run file whose /equilibrium drop is used")
     p.add_argument("--ratios", default="1.01,1.05,1.1,1.2,1.4", help="aspect ratios of the shear")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                   help="another Integrator parameter for the stress sums (e.g. h=1.8; repeatable): the same arrangement's response")
+                   help="another Integrator parameter for the stress sums (e.g. h=1.8, kgc=true; repeatable): the same arrangement's response")
     args = p.parse_args()
     drop, info = load_initial_drop(args.run)
     kwargs = config.integrator_kwargs(RunFile(args.run).config)
     for item in args.set:
         name, value = item.split("=", 1)
-        kwargs[name] = type(kwargs[name])(value) if name in kwargs else float(value)
+        kwargs[name] = value.lower() == "true" if value.lower() in ("true", "false") else float(value)
     x = np.asarray(drop.positions)
     R, rho = float(info["radius"]), float(info["interior_density"])
     mask = np.linalg.norm(x - x.mean(axis=0), axis=1) < R / 2

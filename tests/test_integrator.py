@@ -80,7 +80,62 @@ def test_kgc_velocity_gradient_exact_for_linear_field(drop_factory):
     assert np.abs(plain[interior] - G).max() > 1e-3
 
 
-@pytest.mark.parametrize("kw", [{}, {"kgc": True, "density": "normalised_summation"}])
+def _interior_anisotropy_change(drop, kw, inside, ratio):
+    """Change of sum_i (W_xx - W_yy) over the particles ``inside`` under an area-keeping shear."""
+    def anisotropy(d):
+        W = np.asarray(vdwdrop.Integrator(d, **kw).pair_virial())[inside].sum(axis=0)
+        return W[0, 0] - W[1, 1]
+    sheared = drop.copy()
+    sheared.deform(ratio)
+    return anisotropy(sheared) - anisotropy(drop.copy())
+
+
+@pytest.mark.parametrize("jitter", [0.0, 0.1])
+def test_full_kgc_leaves_an_area_keeping_shear_without_shear_stress(drop_factory, jitter):
+    # A fluid at uniform density and temperature has an isotropic stress whatever the shape its
+    # particles are moved to by an area-keeping affine shear; the plain pair sums do not, which gives
+    # the particle arrangement a shear rigidity (docs/validation.md, "Kernel gradient correction").
+    # KGC on the short-range terms removes their part; on the cohesive force too, the rest. The
+    # particles within 4 of the centre of a 40 x 40 lattice have full supports to two levels.
+    d = drop_factory(40, jitter=jitter, seed=3)
+    d.density = np.full(len(d), 1 / 0.75**2)
+    inside = np.linalg.norm(d.positions - d.positions.mean(axis=0), axis=1) < 4.0
+    plain = _interior_anisotropy_change(d, {}, inside, 1.1)
+    short_only = _interior_anisotropy_change(d, {"kgc": True}, inside, 1.1)
+    full = _interior_anisotropy_change(d, {"kgc": True, "kgc_cohesive": True}, inside, 1.1)
+    assert plain > 0.5
+    if jitter == 0:
+        assert abs(full) < 1e-10 * plain  # exact on a lattice: each sum's first moment is corrected
+        assert abs(short_only) > 0.02 * plain  # the cohesive sum's share
+    else:
+        assert abs(full) < 0.03 * plain
+
+
+def test_kgc_cohesive_conserves_momentum_and_energy(drop_factory):
+    # A sheared, jittered lattice collapsing under cohesion: the corrected cohesive pair force is
+    # antisymmetric, and its work beside the plain gradient's goes into the thermal energy, so the
+    # energy error is the time step's alone: second order, as the uncorrected scheme's.
+    drifts = []
+    for dt in (0.005, 0.0025):
+        d = drop_factory(16, jitter=0.05, seed=2)
+        d.deform(1.5)
+        integ = vdwdrop.Integrator(d, dt=dt, kgc=True, kgc_cohesive=True)
+        e0 = integ.energy()
+        integ.run(int(round(3.0 / dt)))
+        e1 = integ.energy()
+        assert np.abs(integ.momentum()).max() < 1e-10
+        assert e1["kinetic"] > 1.0  # the lattice moves
+        drifts.append(abs(e1["total"] / e0["total"] - 1))
+    assert drifts[0] < 1e-5
+    assert drifts[0] / drifts[1] > 3.0
+
+
+def test_kgc_cohesive_needs_the_cohesive_force_every_step(drop_factory):
+    with pytest.raises(ValueError, match="cohesive_every"):
+        vdwdrop.Integrator(drop_factory(4), kgc_cohesive=True, cohesive_every=2)
+
+
+@pytest.mark.parametrize("kw", [{}, {"kgc": True, "density": "normalised_summation"}, {"kgc": True, "kgc_cohesive": True}])
 def test_bitwise_identical_for_one_two_and_three_threads(drop_factory, kw):
     # Three threads split the rows and chunks at other places than one or two (on any core count).
     results = []

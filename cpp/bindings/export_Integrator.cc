@@ -44,6 +44,7 @@ py::dict parameters_dict(const Parameters& p)
     d["kgc"] = p.kgc;
     d["kgc_none"] = p.kgc_none;
     d["kgc_full"] = p.kgc_full;
+    d["kgc_cohesive"] = p.kgc_cohesive;
     d["skin"] = p.skin;
     d["density"] = p.density;
     d["work"] = p.work;
@@ -117,6 +118,9 @@ thermostat : None or a temperature > 0 held after every step (equilibration)
 damping : velocity damping rate >= 0, u ← u exp(−damping dt) each step (equilibration)
 scheme : "leapfrog" (kick-drift-kick) or "predictor_corrector" (Heun, two evaluations a step)
 heat_regulariser : ε in the heat-conduction denominator r² + ε h² (0.01)
+kgc_cohesive : kernel gradient correction on the cohesive force too, with L^H from the long
+    kernel and the same blend; its work beside the plain gradient's goes into the thermal energy,
+    so the total energy stays conserved (False; requires cohesive_every = 1)
 kgc_none, kgc_full : KGC blend by the smaller eigenvalue λ of A_i: none for λ <= kgc_none, full
     for λ >= kgc_full, linear between (0.5, 0.75)
 skin : skin of the long (2H) Verlet list (0.4); speed, and results at round-off (its cohesive sums are vectorised over the slots)
@@ -129,7 +133,8 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
                          Real k, Real xi, Real kappa, Real eta, Real zeta, bool kgc, int shepard_every,
                          std::optional<Real> thermostat, Real damping, const std::string& scheme,
                          Real heat_regulariser, Real kgc_none, Real kgc_full, Real skin, int cohesive_every, std::optional<Real> short_skin,
-                         const std::string& density, const std::string& work, Real shepard_none, Real shepard_full, Real delta, Real delta_sound_speed) {
+                         const std::string& density, const std::string& work, Real shepard_none, Real shepard_full, Real delta, Real delta_sound_speed,
+                         bool kgc_cohesive) {
                  Parameters p;
                  p.dt = dt;
                  p.kernel = kernel;
@@ -160,6 +165,7 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
                  p.shepard_full = shepard_full;
                  p.delta = delta;
                  p.delta_sound_speed = delta_sound_speed;
+                 p.kgc_cohesive = kgc_cohesive;
                  return new Integrator(drop, p);
              }),
              // Every default is Parameters' own (one table: config.py reads them from default_parameters()).
@@ -172,7 +178,7 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
              "cohesive_every"_a = defaults.cohesive_every, "short_skin"_a = py::none(), "density"_a = defaults.density, "work"_a = defaults.work,
              "shepard_none"_a = defaults.shepard_none, "shepard_full"_a = defaults.shepard_full,
              "delta"_a = defaults.delta, "delta_sound_speed"_a = defaults.delta_sound_speed,
-             py::keep_alive<1, 2>())
+             "kgc_cohesive"_a = defaults.kgc_cohesive, py::keep_alive<1, 2>())
         .def("run", &Integrator::run, "steps"_a, py::call_guard<py::gil_scoped_release>(), R"pbdoc(
 Advance ``steps`` steps (releases the GIL). On a numerical failure raises NumericalError naming
 the step, the particle and the quantity; the drop is left at the last good step.

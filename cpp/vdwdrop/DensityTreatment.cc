@@ -8,28 +8,8 @@
 
 namespace vdwdrop {
 
+using detail::correction_from;
 using detail::mul_add;
-
-namespace {
-// Kernel gradient correction is blended out where the smaller eigenvalue of A_i (1 in the bulk)
-// says the support is too one-sided to invert safely: full correction above kgc_full, none below
-// kgc_none, linear in between (physics.md section 4).
-Mat2 correction_from(const Mat2& A, Real kgc_none, Real kgc_full)
-{
-    const Real a = A(0, 0), d = A(1, 1), b = 0.5 * (A(0, 1) + A(1, 0));
-    const Real mean = 0.5 * (a + d);
-    const Real half_gap = std::sqrt(0.25 * (a - d) * (a - d) + b * b);
-    const Real lambda_min = mean - half_gap;
-    const Real w = std::clamp((lambda_min - kgc_none) / (kgc_full - kgc_none), Real(0), Real(1));
-    if (w == 0) return Mat2::Identity();
-    const Real det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
-    Mat2 inv;
-    inv << A(1, 1) / det, -A(0, 1) / det, -A(1, 0) / det, A(0, 0) / det;
-    if (w == 1) return inv;
-    return w * inv + (1 - w) * Mat2::Identity();
-}
-} // namespace
-
 void Integrator::shepard_filter()
 {
     // rho_i <- sum_j m_j W_ij / s_i with s_i = sum_j (m_j / rho_j) W_ij, self included, blended

@@ -167,7 +167,7 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
         const Index i = i0 + k;
         m_d.acceleration(i, 0) = ax[k] + m_acoh(i, 0);
         m_d.acceleration(i, 1) = ay[k] + m_acoh(i, 1);
-        m_d.temperature_rate[i] = de[k] * inv_c;
+        m_d.temperature_rate[i] = (m_p.kgc_cohesive ? de[k] + m_cohesive_heat[static_cast<std::size_t>(i)] : de[k]) * inv_c;
         m_d.density_rate[i] = drho[k];
     }
 }

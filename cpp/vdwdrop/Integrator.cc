@@ -155,6 +155,7 @@ void Integrator::refresh_pair_state()
         sum_density(m_p.normalised_density());
         density_pass();
     }
+    if (m_p.kgc_cohesive) cohesive_correction_matrices();
 }
 
 bool Integrator::masses_uniform() const noexcept
@@ -175,7 +176,8 @@ void Integrator::evaluate(Index at_step, Filter filter, Weights keep)
     // the pair pass.
     const bool summed = m_p.summation_density();
     if (!shepard && !summed) check_state("in the derivative evaluation");
-    pair_pass({sample, weights || shepard || summed, !shepard && !summed});
+    // The corrected cohesive force (kgc_cohesive) needs the final densities: it comes after them.
+    pair_pass({sample && !m_p.kgc_cohesive, weights || shepard || summed, !shepard && !summed});
     if (every > 1) schedule_cohesive(sample, at_step);
     m_times.pairs += clock.lap();
     if (summed || shepard) {
@@ -186,6 +188,10 @@ void Integrator::evaluate(Index at_step, Filter filter, Weights keep)
         check_state("in the derivative evaluation");
         density_pass();
         m_times.density += clock.lap();
+    }
+    if (m_p.kgc_cohesive) {
+        corrected_cohesive_force();
+        m_times.pairs += clock.lap();
     }
     force_pass();
     m_times.force += clock.lap();

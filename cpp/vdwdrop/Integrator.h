@@ -211,6 +211,10 @@ private:
     //! L_i, (grad u)_i and P_i of row i from its sums A_i and B_i.
     void finish_density_row(Index i, const Mat2& A, const Mat2& B);
     void force_pass();
+    void cohesive_correction_matrices();
+    void corrected_cohesive_force();
+    template <KernelType K> void cohesive_correction_matrices_impl();
+    template <KernelType K> void corrected_cohesive_force_impl();
     //! Are all masses equal? Then the passes use m_j = m_0 without a gather (bitwise the same).
     bool masses_uniform() const noexcept;
     //! rho^H of every particle from the long list (valid at the current positions), summed in
@@ -280,6 +284,8 @@ private:
 
     // Per-particle scratch of one evaluation.
     std::vector<Mat2> m_L, m_gradu;
+    std::vector<Mat2> m_L_long;         //!< L^H_i of the corrected cohesive force (kgc_cohesive)
+    std::vector<Real> m_cohesive_heat;  //!< its thermal-energy term deps_i/dt (kgc_cohesive)
     std::vector<Mat2> m_stress_rho2; //!< S_i / rho_i^2, the stress term of the momentum equation
     std::vector<Real> m_V;
     std::vector<Real> m_inv_rho; //!< 1 / rho_i for the force pass's heat term

@@ -7,6 +7,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace vdwdrop::detail {
@@ -52,6 +53,24 @@ template <KernelType K> inline Real lane_shape(Real R) noexcept
         const Real t2 = t * t;
         return R < 2 ? t2 * t2 * mul_add(2, R, 1) : Real(0);
     }
+}
+
+//! Kernel gradient correction L = A^-1, blended out where the smaller eigenvalue of A (1 in the
+//! bulk) says the support is too one-sided to invert safely: full correction above kgc_full, none
+//! below kgc_none, linear in between (physics.md section 4).
+inline Mat2 correction_from(const Mat2& A, Real kgc_none, Real kgc_full)
+{
+    const Real a = A(0, 0), d = A(1, 1), b = 0.5 * (A(0, 1) + A(1, 0));
+    const Real mean = 0.5 * (a + d);
+    const Real half_gap = std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+    const Real lambda_min = mean - half_gap;
+    const Real w = std::clamp((lambda_min - kgc_none) / (kgc_full - kgc_none), Real(0), Real(1));
+    if (w == 0) return Mat2::Identity();
+    const Real det = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+    Mat2 inv;
+    inv << A(1, 1) / det, -A(0, 1) / det, -A(1, 0) / det, A(0, 0) / det;
+    if (w == 1) return inv;
+    return w * inv + (1 - w) * Mat2::Identity();
 }
 
 //! The fluid's pair terms (physics.md section 3), shared by the force pass and the pair virial so

@@ -37,6 +37,12 @@ template <class F> void Integrator::for_each_pair_force(F&& f)
                 const Real c = gl * m[i] * m[j] * m_kernel_long.dwdr(r) / r;
                 fx[q] = c * dx;
                 fy[q] = c * dy;
+                if (m_p.kgc_cohesive) {
+                    // The corrected cohesive force's (L^H_i + L^H_j)/2 (CohesiveCorrection.cc).
+                    const Vec2 corrected = 0.5 * (m_L_long[is] + m_L_long[static_cast<std::size_t>(j)]) * Vec2(fx[q], fy[q]);
+                    fx[q] = corrected.x();
+                    fy[q] = corrected.y();
+                }
             }
         }
         // Short-range part, merged into the long list's slots by j.

@@ -85,6 +85,12 @@ void Parameters::validate() const
         throw std::invalid_argument(msg.str());
     }
     if (cohesive_every < 1) reject("cohesive_every", cohesive_every, "an integer >= 1 (1 = every step)");
+    if (cohesive_every > 1 && kgc_cohesive) {
+        std::ostringstream msg;
+        msg << "parameter 'cohesive_every' = " << cohesive_every
+            << " is not allowed with kgc_cohesive; the corrected cohesive force is summed every step (cohesive_every = 1)";
+        throw std::invalid_argument(msg.str());
+    }
     if (cohesive_every > 1 && scheme != "leapfrog") {
         std::ostringstream msg;
         msg << "parameter 'cohesive_every' = " << cohesive_every

@@ -31,6 +31,10 @@ struct Parameters {
     //! L_i = A_i^-1 for lambda >= kgc_full, I for lambda <= kgc_none, linear in between.
     Real kgc_none = 0.5;
     Real kgc_full = 0.75;
+    //! Kernel gradient correction on the cohesive force too: 2 a sum_j m_j (L^H_i + L^H_j)/2
+    //! grad_i W^H_ij with L^H_i from the long kernel (same blend), its work beside the plain
+    //! gradient's put into the thermal energy so that the total energy stays conserved.
+    bool kgc_cohesive = false;
     //! Density treatment: "continuity" (evolved by the continuity equation, with the optional
     //! Shepard filter and density diffusion below), "summation" (rho_i = sum_j m_j W_ij at every
     //! evaluation) or "normalised_summation" (that sum divided by sum_j (m_j / rho_j) W_ij with the

@@ -77,6 +77,8 @@ def equilibrium_key(cfg) -> str:
     model = equilibration_model(cfg)
     if model.get("cohesive_every") == 1:
         del model["cohesive_every"]  # the exact default: keys of drops cached before the option stay valid
+    if model.get("kgc_cohesive") is False:
+        del model["kgc_cohesive"]  # likewise
     blob = json.dumps({"model": model, "drop": cfg["drop"], "equilibrate": eq, "version": __version__},
                       sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()[:20]
