@@ -113,6 +113,21 @@ def test_viscous_normal_mode_tends_to_the_plane_viscous_surface():
     assert gamma_plane < 2 * nu * k * k  # 16 % below the potential-flow damping here
 
 
+def test_planar_surface_tension_tends_to_square_gradient_theory_near_the_critical_point():
+    # Near T_c the interface is wide beside H, the attraction's gradient expansion becomes exact and
+    # the mean-field profile's sigma tends to van der Waals' square-gradient integral (an independent
+    # quadrature over rho, no profile); far below T_c the sharp profile departs from it.
+    Tc = theory.critical_point()[0]
+    near = theory.planar_surface_tension(0.9 * Tc, dz=0.05)
+    assert near.sigma / theory.square_gradient_surface_tension(0.9 * Tc) == pytest.approx(1.0, abs=0.015)
+    assert near.width > 3 * 2.7  # wide beside H
+    cold = theory.planar_surface_tension(0.2, dz=0.05)
+    assert cold.sigma / theory.square_gradient_surface_tension(0.2) < 0.9
+    assert theory.planar_surface_tension(0.2, dz=0.025).sigma == pytest.approx(cold.sigma, rel=1e-4)  # grid-converged
+    rl, rg = theory.coexistence(0.2)
+    assert cold.density[0] == pytest.approx(rl, rel=1e-9) and cold.density[-1] == pytest.approx(rg, rel=1e-3)
+
+
 def test_clustering_index_of_lattice_and_paired_lattice():
     g = np.arange(30) * 0.75
     lattice = np.stack(np.meshgrid(g, g), axis=-1).reshape(-1, 2)

@@ -58,7 +58,8 @@ def test_condensed_block_is_round_at_liquid_density():
     # Laplace: the mechanical (virial) interior pressure is the jump sigma / R, with sigma near the
     # held drops of docs/validation.md ("Density treatment": 3.38-3.39 at N = 900, 3.39-3.40 at
     # N = 2500, and 3.37 for this drop settled in docs/paper);
-    # the continuum mean-field value 3.9 is an upper estimate for the smoothed model.
+    # the model's continuum limit, theory.planar_surface_tension(0.2) = 3.87, lies above: the discrete
+    # sums and the smoothing h lower it at this resolution (docs/validation.md, "Surface tension").
     inside = r < 0.5 * R
     p_in = vdwdrop.analysis.virial_pressure(d.positions, d.velocities, d.mass, d.density, integ.pair_virial(), inside)
     assert 3.2 < p_in * R < 3.6

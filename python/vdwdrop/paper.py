@@ -119,8 +119,13 @@ def reproduce(outdir, quick=False, workers=None, log=print) -> str:
             ov["model.kernel"] = kernel
         return os.path.join(outdir, run_id(ov), "run.h5"), rows.get(run_id(ov), {})
 
-    lap_rows, lap = _laplace(s["sizes"], [o for o in s["overrides"] if not o.startswith("drop.")], cache, log)
+    model_overrides = [o for o in s["overrides"] if not o.startswith("drop.")]
+    lap_rows, lap = _laplace(s["sizes"], model_overrides, cache, log)
     sigma = lap["sigma"]
+    cfg = load_config(None, model_overrides)
+    m = cfg["model"]
+    sigma_continuum = theory.planar_surface_tension(cfg["drop"]["temperature"], m["alpha"], m["beta"], m["k"], m["H"],
+                                                    m["kernel"]).sigma
 
     # tables
     table = {}
@@ -216,7 +221,8 @@ def reproduce(outdir, quick=False, workers=None, log=print) -> str:
               f"{r['interior_pressure_eos']:.4f} | {r['interior_pressure'] * r['radius']:.3f} | {r['settled']} |"
               for r in lap_rows]
     lines += ["", f"σ = {lap['sigma']:.4g} ± {lap['sigma_err']:.2g} (offset {lap['offset']:.4g} ± {lap['offset_err']:.2g}, "
-              "0 for a drop in vacuum); the continuum mean-field estimate of physics.md is 3.9.", "",
+              f"0 for a drop in vacuum); the model's continuum limit, a planar interface in mean-field theory "
+              f"(`theory.planar_surface_tension`), has σ = {sigma_continuum:.4g}.", "",
               "![Laplace](laplace.png)", "",
               "## λ0 × Re grid (paper Fig. 4 and 5)", "",
               "| λ0 | η | period | damping | amplitude (ln λ) | Re (Laplace σ) | Re (σ from frequency) |", "|---|---|---|---|---|---|---|"]

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import math
+from typing import NamedTuple
 
 import numpy as np
 from scipy import optimize, special
@@ -24,6 +25,8 @@ __all__ = [
     "viscous_damping",
     "linear_period",
     "viscous_normal_mode",
+    "planar_surface_tension",
+    "square_gradient_surface_tension",
     "stability_limits",
 ]
 
@@ -163,6 +166,139 @@ def viscous_normal_mode(sigma, rho, R, eta, mode=2):
         if not np.all(np.isfinite(sol.x)) or s.imag <= 1e-9 * w0:
             raise RuntimeError(f"mode {mode} has no oscillating root at Oh = {oh:.4g} (overdamped near Oh = {oh_target:.4g})")
     return -s.real / tau, s.imag / tau
+
+
+class PlanarInterface(NamedTuple):
+    """A planar liquid-vapour interface of the model's continuum limit (planar_surface_tension)."""
+
+    sigma: float          #: surface tension (energy per unit length in 2D)
+    z: np.ndarray         #: positions across the interface, liquid at z < 0
+    density: np.ndarray   #: the equilibrium density profile rho(z)
+    width: float          #: distance between the 90 % and 10 % points of rho - rho_vapour
+
+
+def _line_kernel(H, z, kernel):
+    """w(z) = integral of the 2D kernel W^H(sqrt(z^2 + y^2)) over y: the attraction across a plane."""
+    from ._core import Kernel
+
+    W = Kernel(kernel, H)
+    s = W.support
+    out = np.zeros(len(z))
+    for i, zz in enumerate(z):
+        if abs(zz) < s:
+            y = np.linspace(0.0, math.sqrt(s * s - zz * zz), 2001)
+            out[i] = 2.0 * np.trapezoid(W.w(np.sqrt(zz * zz + y * y)), y)
+    return out
+
+
+def _free_energy_terms(T, alpha, beta, k):
+    rl, rg = coexistence(T, alpha, beta, k)
+    mu = float(chemical_potential(rl, T, alpha, beta, k))
+    p = float(vdw_pressure(rl, T, alpha, beta, k))
+    return rl, rg, mu, p
+
+
+def planar_surface_tension(T, alpha=2.0, beta=0.5, k=1.0, H=2.7, kernel="hyperbolic", dz=0.02, half_width=None,
+                           tol=1e-12, mixing=0.05, max_iterations=200000) -> PlanarInterface:
+    """Surface tension of the model's continuum limit: a planar interface in mean-field theory.
+
+    The SPH model discretises a van der Waals fluid whose repulsion is local and whose attraction is
+    the convolution with the long kernel (physics.md sections 3 and 5): per unit length of a planar
+    interface the grand potential is
+
+        Omega[rho] = integral [f_r(rho) - mu rho] dz - a integral rho(z) (rho * w)(z) dz,
+        f_r = rho k T ln(rho / (1 - b rho)),   w(z) = integral W^H(sqrt(z^2 + y^2)) dy,
+
+    which in a uniform phase is -p. Its stationary profile solves
+    mu_r(rho(z)) = mu + 2 a (rho * w)(z) with mu_r = f_r' = k T [ln(rho/(1 - b rho)) + 1/(1 - b rho)],
+    liquid (rho_l) at z -> -inf and vapour (rho_g) at +inf at coexistence (coexistence()); it is
+    found by damped Picard iteration, rho <- (1 - mixing) rho + mixing mu_r^-1(mu + 2 a rho * w), the
+    inverse in closed form through Lambert's W. Then
+
+        sigma = integral [f_r(rho) - mu rho + p - a rho (rho * w)] dz.
+
+    This is the limit d0, h -> 0 at fixed H of the SPH model, whose short-range smoothing h and
+    discrete sums move its sigma from this value (docs/validation.md, "Surface tension").
+
+    Parameters
+    ----------
+    T, alpha, beta, k : temperature (below T_c) and the vdW constants
+    H, kernel : the cohesive smoothing length and kernel family (vdwdrop.Kernel names)
+    dz : grid spacing; half_width : the grid spans [-half_width, half_width] (default 6 H plus ten
+        times the square-gradient width estimate, which grows towards T_c)
+    tol : largest change of rho in one iteration at convergence
+
+    Returns
+    -------
+    PlanarInterface(sigma, z, density, width). Raises RuntimeError if the iteration does not converge
+    or the profile has not reached its bulk values at the ends of the grid.
+    """
+    if not (dz > 0) or not (H > 0):
+        raise ValueError(f"dz and H must be > 0, got dz = {dz}, H = {H}")
+    if not (0 < mixing <= 1):
+        raise ValueError(f"mixing must lie in (0, 1], got {mixing}")
+    rl, rg, mu, p = _free_energy_terms(T, alpha, beta, k)
+    m = int(round(2 * H / dz))
+    w = _line_kernel(H, np.arange(-m, m + 1) * dz, kernel)
+    w /= w.sum()  # discrete normalisation: a uniform field convolves to itself
+    if half_width is None:
+        M2 = float(np.sum((np.arange(-m, m + 1) * dz) ** 2 * w))
+        Tc = critical_point(alpha, beta, k)[0]
+        half_width = 6 * H + 10 * math.sqrt(alpha * M2) / math.sqrt(max(1 - T / Tc, 1e-6))
+    n = 2 * int(math.ceil(half_width / dz)) + 1
+    z = (np.arange(n) - n // 2) * dz
+
+    def smoothed(rho):
+        return np.convolve(np.concatenate([np.full(m, rl), rho, np.full(m, rg)]), w, mode="valid")
+
+    def inverse_mu_r(y):
+        # k T [t + e^t + 1 - ln b] = y with t = ln(b rho / (1 - b rho)): t = c - W(e^c).
+        c = y / (k * T) + math.log(beta) - 1.0
+        big = c > 600
+        t = np.empty_like(c)
+        t[~big] = c[~big] - special.lambertw(np.exp(c[~big])).real
+        t[big] = c[big] - np.log(c[big])  # W(e^c) ~ c - ln c
+        return 1.0 / (beta * (1.0 + np.exp(-t)))
+
+    rho = rg + (rl - rg) * 0.5 * (1 - np.tanh(z / H))
+    change = math.inf
+    for iteration in range(max_iterations):
+        new = inverse_mu_r(mu + 2 * alpha * smoothed(rho))
+        change = float(np.abs(new - rho).max())
+        rho = (1 - mixing) * rho + mixing * new
+        if change < tol:
+            break
+    else:
+        raise RuntimeError(f"planar_surface_tension: no convergence in {max_iterations} iterations (last change {change:.2e})")
+    if abs(rho[0] - rl) > 1e-6 * rl or abs(rho[-1] - rg) > 1e-3 * rg + 1e-12:
+        raise RuntimeError("planar_surface_tension: the profile has not reached its bulk densities at the ends of the grid; "
+                           "increase half_width")
+    integrand = rho * k * T * np.log(rho / (1 - beta * rho)) - mu * rho + p - alpha * rho * smoothed(rho)
+    sigma = float(np.trapezoid(integrand, z))
+    rel = (rho - rg) / (rl - rg)
+    width = float(np.interp(0.1, rel[::-1], z[::-1]) - np.interp(0.9, rel[::-1], z[::-1]))
+    return PlanarInterface(sigma, z, rho, width)
+
+
+def square_gradient_surface_tension(T, alpha=2.0, beta=0.5, k=1.0, H=2.7, kernel="hyperbolic", points=20001) -> float:
+    """The square-gradient (van der Waals 1893) approximation of planar_surface_tension.
+
+    Expanding rho * w = rho + (M2/2) rho'' with M2 = integral z^2 w(z) dz turns the attraction into
+    -a rho^2 plus a gradient energy (c/2) rho'^2 with c = a M2, and
+
+        sigma = integral_{rho_g}^{rho_l} sqrt(2 c [f(rho) - mu rho + p]) drho,  f = f_r - a rho^2.
+
+    Exact for the nonlocal model as T -> T_c, where the interface is wide beside H; an upper
+    estimate below.
+    """
+    rl, rg, mu, p = _free_energy_terms(T, alpha, beta, k)
+    dz = 2 * H / 2000
+    zk = np.arange(-2000, 2001) * dz
+    w = _line_kernel(H, zk, kernel)
+    M2 = float(np.sum(zk**2 * w) / np.sum(w))
+    rho = np.linspace(rg, rl, points)
+    excess = rho * k * T * np.log(rho / (1 - beta * rho)) - alpha * rho**2 - mu * rho + p
+    return float(np.trapezoid(np.sqrt(2 * alpha * M2 * np.clip(excess, 0, None)), rho))
 
 
 def stability_limits(rho, T, h=1.35, alpha=2.0, beta=0.5, k=1.0, xi=2.0, kappa=5.0, eta=1.0):
