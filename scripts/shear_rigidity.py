@@ -9,7 +9,9 @@ arrangement itself. With P the virial pressure tensor of the particles within R/
 elastic solid of shear modulus G gives P_xx - P_yy = 4 G e. Such a G adds 8 G / (rho R^2) to the
 n = 2 mode's omega^2 (an elastic disc's strain energy 2 pi G R^2 e^2 beside the surface's
 3 pi sigma R e^2 / 2, over the kinetic pi rho R^4 e'^2 / 4), which the last column turns into a
-period with the exact viscous normal mode's omega (theory.viscous_normal_mode).
+period with the exact viscous normal mode's omega (theory.viscous_normal_mode). The first line gives the
+interior's hexatic bond order (analysis.hexatic_order): the particles of a drop at rest arrange
+themselves hexagonally, which is where the rigidity comes from.
 
     .venv/bin/python scripts/shear_rigidity.py RUN.h5 [--ratios 1.01,1.05,1.1,1.2,1.4] [--set h=1.8] [--set kgc=true]
 """
@@ -20,7 +22,7 @@ import math
 import numpy as np
 
 import vdwdrop
-from vdwdrop import config, theory
+from vdwdrop import analysis, config, theory
 from vdwdrop.io import RunFile
 from vdwdrop.runner import load_initial_drop
 
@@ -58,7 +60,8 @@ def main():
     gamma, omega = theory.viscous_normal_mode(sigma, rho, R, kwargs.get("eta", 1.0))
     P0 = interior_stress(sheared_copy(drop, 1.0), kwargs, mask)
     print(f"{args.run}: R = {R:.3f}, rho = {rho:.4f}, sigma = P R = {sigma:.3f}, {int(mask.sum())} particles within R/2; "
-          f"exact mode period {2 * math.pi / omega:.2f}; at rest P_xx - P_yy = {P0[0, 0] - P0[1, 1]:.3e}, P_xy = {P0[0, 1]:.3e}")
+          f"exact mode period {2 * math.pi / omega:.2f}; at rest P_xx - P_yy = {P0[0, 0] - P0[1, 1]:.3e}, P_xy = {P0[0, 1]:.3e}; "
+          f"hexatic order psi_6 = {analysis.hexatic_order(x, mask):.3f} (1: triangular lattice, 0.37: random points)")
     print("| lambda0 | e | change of P_xx - P_yy | G = change / (4 e) | period with G |")
     print("|---|---|---|---|---|")
     for ratio in (float(v) for v in args.ratios.split(",")):

@@ -128,6 +128,18 @@ def test_planar_surface_tension_tends_to_square_gradient_theory_near_the_critica
     assert cold.density[0] == pytest.approx(rl, rel=1e-9) and cold.density[-1] == pytest.approx(rg, rel=1e-3)
 
 
+def test_hexatic_order_of_triangular_square_and_random_points():
+    i, j = np.meshgrid(np.arange(30), np.arange(30))
+    tri = np.stack([i + 0.5 * (j % 2), j * np.sqrt(3) / 2], axis=-1).reshape(-1, 2)
+    inner = np.linalg.norm(tri - tri.mean(axis=0), axis=1) < 10
+    assert analysis.hexatic_order(tri, inner) == pytest.approx(1.0, abs=1e-9)
+    rng = np.random.default_rng(0)
+    random = rng.uniform(0, 30, size=(900, 2))
+    assert analysis.hexatic_order(random, np.linalg.norm(random - 15, axis=1) < 10) < 0.5
+    square = np.stack([i, j], axis=-1).reshape(-1, 2).astype(float) + rng.normal(0, 1e-6, size=(900, 2))
+    assert analysis.hexatic_order(square, np.linalg.norm(square - 14.5, axis=1) < 10) < 0.5
+
+
 def test_clustering_index_of_lattice_and_paired_lattice():
     g = np.arange(30) * 0.75
     lattice = np.stack(np.meshgrid(g, g), axis=-1).reshape(-1, 2)

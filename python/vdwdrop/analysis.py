@@ -19,7 +19,7 @@ __all__ = [
     "aspect_ratio_from_moments",
     "equivalent_radius", "interior_mask", "roundness", "fit_oscillation", "damped_cosine",
     "surface_tension_laplace", "reynolds_number", "linear_theory", "nearest_neighbour_distances",
-    "clustering_index", "laplace_fit",
+    "clustering_index", "hexatic_order", "laplace_fit",
 ]
 
 
@@ -235,6 +235,22 @@ def clustering_index(x, spacing=None, fraction=0.5):
 
         spacing = math.sqrt(ConvexHull(x).volume / len(x))
     return float(np.mean(nearest_neighbour_distances(x) < fraction * spacing))
+
+
+def hexatic_order(x, mask=None):
+    """Mean local bond-orientational order |psi_6|, psi_6,i = (1/6) sum_k exp(6 i theta_ik) over the
+    six nearest neighbours k of each particle i (of ``mask``, all by default): 1 on a triangular
+    lattice, about 0.35 for uncorrelated random points; the particles of an SPH drop at rest
+    arrange themselves hexagonally (docs/validation.md, "One drop")."""
+    from scipy.spatial import cKDTree
+
+    x = np.asarray(x, dtype=float)
+    if len(x) < 7:
+        raise ValueError("hexatic_order needs at least 7 particles")
+    _, nb = cKDTree(x).query(x, k=7)
+    d = x[nb[:, 1:]] - x[:, None, :]
+    psi = np.abs(np.exp(6j * np.arctan2(d[..., 1], d[..., 0])).mean(axis=1))
+    return float(psi.mean() if mask is None else psi[np.asarray(mask, dtype=bool)].mean())
 
 
 def laplace_fit(radius, pressure_jump, pressure_err=None):

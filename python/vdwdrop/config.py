@@ -75,7 +75,7 @@ OPTIONS: list[Option] = [
     Option("model.kappa", float, _MODEL["kappa"], "reduced", "Heat conductivity.", ">= 0", _nonneg),
     Option("model.eta", float, _MODEL["eta"], "reduced", "Shear viscosity (1: the paper's 'Re ~ 6'; 0.1: 'Re ~ 60').", ">= 0", _nonneg),
     Option("model.zeta", float, _MODEL["zeta"], "reduced", "Bulk viscosity.", ">= 0", _nonneg),
-    Option("model.kgc", bool, _MODEL["kgc"], "-", "Kernel gradient correction on the short-range terms (the paper's scheme; off by default: it removes the short-range sums' shear rigidity but leaves the cohesive sum's, and the small-amplitude period is then 10 % long; docs/validation.md)."),
+    Option("model.kgc", bool, _MODEL["kgc"], "-", "Kernel gradient correction on the short-range terms (the paper's scheme; off by default: it removes the short-range sums' shear rigidity, but its small-amplitude periods are 5-13 % long; docs/validation.md)."),
     Option("model.kgc_cohesive", bool, _MODEL["kgc_cohesive"], "-", "Kernel gradient correction on the cohesive force too (L from the long kernel, same blend; its extra work goes into the thermal energy, so energy stays conserved; needs cohesive_every = 1). A diagnostic: it removes the cohesive sum's shear rigidity but rescales the attraction at the free surface, and sigma falls to 1.28 (docs/validation.md)."),
     Option("model.kgc_none", float, _MODEL["kgc_none"], "-", "KGC blend: no correction where the smaller eigenvalue of A_i is below this.", "in [0, kgc_full)", _nonneg),
     Option("model.kgc_full", float, _MODEL["kgc_full"], "-", "KGC blend: full correction where the smaller eigenvalue of A_i is above this.", "> kgc_none", _pos),
