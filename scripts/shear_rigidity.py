@@ -52,7 +52,12 @@ def main():
     kwargs = config.integrator_kwargs(RunFile(args.run).config)
     for item in args.set:
         name, value = item.split("=", 1)
-        kwargs[name] = value.lower() == "true" if value.lower() in ("true", "false") else float(value)
+        if value.lower() in ("true", "false"):
+            kwargs[name] = value.lower() == "true"  # bool("false") would be True
+        elif name in kwargs and kwargs[name] is not None:
+            kwargs[name] = type(kwargs[name])(value)
+        else:
+            kwargs[name] = float(value)
     x = np.asarray(drop.positions)
     R, rho = float(info["radius"]), float(info["interior_density"])
     mask = np.linalg.norm(x - x.mean(axis=0), axis=1) < R / 2

@@ -124,3 +124,11 @@ def test_a_fast_configuration_can_equilibrate_as_the_defaults_do():
     for key in ("model.cohesive_every", "equilibrate.cohesive_every"):
         with pytest.raises(config.ConfigError, match=f"'{key}' = 3 is not allowed with model.scheme"):
             config.load_config(None, ["model.scheme=predictor_corrector", f"{key}=3"])
+
+
+@pytest.mark.parametrize("key", ["model.cohesive_every", "equilibrate.cohesive_every"])
+def test_kgc_cohesive_refuses_multiple_time_stepping_at_load(key):
+    # The corrected cohesive force is summed every step: refused when the file is read, not when
+    # an Integrator is built for the run (or later, for the equilibration of a sweep's run).
+    with pytest.raises(config.ConfigError, match=key):
+        config.load_config(None, ["model.kgc_cohesive=true", f"{key}=2"])

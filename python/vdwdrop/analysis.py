@@ -240,7 +240,7 @@ def clustering_index(x, spacing=None, fraction=0.5):
 def hexatic_order(x, mask=None):
     """Mean local bond-orientational order |psi_6|, psi_6,i = (1/6) sum_k exp(6 i theta_ik) over the
     six nearest neighbours k of each particle i (of ``mask``, all by default): 1 on a triangular
-    lattice, about 0.35 for uncorrelated random points; the particles of an SPH drop at rest
+    lattice, 0.37 for uncorrelated random points; the particles of an SPH drop at rest
     arrange themselves hexagonally (docs/validation.md, "One drop")."""
     from scipy.spatial import cKDTree
 

@@ -76,7 +76,7 @@ OPTIONS: list[Option] = [
     Option("model.eta", float, _MODEL["eta"], "reduced", "Shear viscosity (1: the paper's 'Re ~ 6'; 0.1: 'Re ~ 60').", ">= 0", _nonneg),
     Option("model.zeta", float, _MODEL["zeta"], "reduced", "Bulk viscosity.", ">= 0", _nonneg),
     Option("model.kgc", bool, _MODEL["kgc"], "-", "Kernel gradient correction on the short-range terms (the paper's scheme; off by default: it removes the short-range sums' shear rigidity, but its small-amplitude periods are 5-13 % long; docs/validation.md)."),
-    Option("model.kgc_cohesive", bool, _MODEL["kgc_cohesive"], "-", "Kernel gradient correction on the cohesive force too (L from the long kernel, same blend; its extra work goes into the thermal energy, so energy stays conserved; needs cohesive_every = 1). A diagnostic: it removes the cohesive sum's shear rigidity but rescales the attraction at the free surface, and sigma falls to 1.28 (docs/validation.md)."),
+    Option("model.kgc_cohesive", bool, _MODEL["kgc_cohesive"], "-", "Kernel gradient correction on the cohesive force too (L from the long kernel, same blend; its extra work goes into the thermal energy, so energy stays conserved; needs cohesive_every = 1; it applies while the lattice condenses too). A diagnostic: it removes the cohesive sum's shear rigidity but rescales the attraction at the free surface, and sigma falls to 1.28 (docs/validation.md)."),
     Option("model.kgc_none", float, _MODEL["kgc_none"], "-", "KGC blend: no correction where the smaller eigenvalue of A_i is below this.", "in [0, kgc_full)", _nonneg),
     Option("model.kgc_full", float, _MODEL["kgc_full"], "-", "KGC blend: full correction where the smaller eigenvalue of A_i is above this.", "> kgc_none", _pos),
     Option("model.density", str, _MODEL["density"], "-", "Density treatment: the summation density sum_j m_j W_ij (a function of the positions), that sum normalised by the kernel's volume sum, or the continuity equation (paper eq. 13; remembers its initial field; see docs/physics.md and docs/validation.md).", choices=("summation", "normalised_summation", "continuity")),
@@ -211,6 +211,12 @@ def validate_config(cfg: dict) -> dict:
                                   f"and density diffusion correct an evolved density (set {phase} = 'continuity')")
     if not (m["shepard_full"] > m["shepard_none"] or m["shepard_full"] == m["shepard_none"] == 0):
         raise ConfigError("'model.shepard_full' must be larger than 'model.shepard_none', or both 0")
+    if m["kgc_cohesive"]:
+        for key, k in (("model.cohesive_every", m["cohesive_every"]),
+                       ("equilibrate.cohesive_every", out["equilibrate"]["cohesive_every"])):
+            if k > 1:
+                raise ConfigError(f"'{key}' = {k} is not allowed with model.kgc_cohesive = true; "
+                                  "the corrected cohesive force is summed every step")
     if m["scheme"] != "leapfrog":
         for key, k in (("model.cohesive_every", m["cohesive_every"]),
                        ("equilibrate.cohesive_every", out["equilibrate"]["cohesive_every"])):

@@ -125,7 +125,7 @@ def reproduce(outdir, quick=False, workers=None, log=print) -> str:
     cfg = load_config(None, model_overrides)
     m = cfg["model"]
     sigma_continuum = theory.planar_surface_tension(cfg["drop"]["temperature"], m["alpha"], m["beta"], m["k"], m["H"],
-                                                    m["kernel"]).sigma
+                                                    m["kernel"], dz=0.05).sigma  # converged to 1e-4 (tests)
 
     # tables
     table = {}

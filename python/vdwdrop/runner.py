@@ -80,7 +80,8 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
     if run is not None:
         ex = run.config.get("experiment", {})
         m = run.config.get("model", {})
-        lines.append(f"case: kernel={m.get('kernel')} kgc={m.get('kgc')} lambda0={ex.get('aspect_ratio')} eta={m.get('eta')} "
+        kgc = f"{m.get('kgc')}{' kgc_cohesive=True' if m.get('kgc_cohesive') else ''}"
+        lines.append(f"case: kernel={m.get('kernel')} kgc={kgc} lambda0={ex.get('aspect_ratio')} eta={m.get('eta')} "
                      f"N={run.equilibrium['positions'].shape[0] if run.equilibrium else '?'} t_end={ex.get('t_end')}")
     lines += [
         f"equilibrium: interior density {f('interior_density', '{:.5f}')}, radius {f('radius', '{:.3f}')}",

@@ -257,7 +257,8 @@ def planar_surface_tension(T, alpha=2.0, beta=0.5, k=1.0, H=2.7, kernel="hyperbo
         big = c > 600
         t = np.empty_like(c)
         t[~big] = c[~big] - special.lambertw(np.exp(c[~big])).real
-        t[big] = c[big] - np.log(c[big])  # W(e^c) ~ c - ln c
+        lc = np.log(c[big])
+        t[big] = lc - lc / c[big]  # W(e^c) ~ c - ln c + ln c / c
         return 1.0 / (beta * (1.0 + np.exp(-t)))
 
     rho = rg + (rl - rg) * 0.5 * (1 - np.tanh(z / H))
