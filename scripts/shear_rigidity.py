@@ -65,7 +65,7 @@ def main():
     gamma, omega = theory.viscous_normal_mode(sigma, rho, R, kwargs.get("eta", 1.0))
     P0 = interior_stress(sheared_copy(drop, 1.0), kwargs, mask)
     print(f"{args.run}: R = {R:.3f}, rho = {rho:.4f}, sigma = P R = {sigma:.3f}, {int(mask.sum())} particles within R/2; "
-          f"exact mode period {2 * math.pi / omega:.2f}; at rest P_xx - P_yy = {P0[0, 0] - P0[1, 1]:.3e}, P_xy = {P0[0, 1]:.3e}; "
+          f"exact mode period {2 * math.pi / omega:.2f}; at rest, with this force law, p = {0.5 * (P0[0, 0] + P0[1, 1]):.4f}, P_xx - P_yy = {P0[0, 0] - P0[1, 1]:.3e}, P_xy = {P0[0, 1]:.3e}; "
           f"hexatic order psi_6 = {analysis.hexatic_order(x, mask):.3f} (1: triangular lattice, 0.37: random points)")
     print("| lambda0 | e | change of P_xx - P_yy | G = change / (4 e) | period with G |")
     print("|---|---|---|---|---|")

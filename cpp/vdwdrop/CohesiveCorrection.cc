@@ -37,8 +37,7 @@ template <KernelType K> void Integrator::cohesive_correction_matrices_impl()
     const Real* x = m_drop.positions().data();
     const Index n = m_drop.size();
     const Real ihl = m_kernel_long.inv_h(), gsl = m_kernel_long.normalisation() * ihl;
-    compute_volumes();
-    const Real* V = m_V.data();
+    const Real* V = m_V.data(); // V_j = m_j / rho_j, set by the density rows or density_pass before this
     m_L_long.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {

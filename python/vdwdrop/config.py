@@ -211,18 +211,14 @@ def validate_config(cfg: dict) -> dict:
                                   f"and density diffusion correct an evolved density (set {phase} = 'continuity')")
     if not (m["shepard_full"] > m["shepard_none"] or m["shepard_full"] == m["shepard_none"] == 0):
         raise ConfigError("'model.shepard_full' must be larger than 'model.shepard_none', or both 0")
-    if m["kgc_cohesive"]:
-        for key, k in (("model.cohesive_every", m["cohesive_every"]),
-                       ("equilibrate.cohesive_every", out["equilibrate"]["cohesive_every"])):
-            if k > 1:
-                raise ConfigError(f"'{key}' = {k} is not allowed with model.kgc_cohesive = true; "
-                                  "the corrected cohesive force is summed every step")
-    if m["scheme"] != "leapfrog":
-        for key, k in (("model.cohesive_every", m["cohesive_every"]),
-                       ("equilibrate.cohesive_every", out["equilibrate"]["cohesive_every"])):
-            if k > 1:
-                raise ConfigError(f"'{key}' = {k} is not allowed with model.scheme = {m['scheme']!r}; "
-                                  "multiple time stepping needs the leapfrog")
+    for key, k in (("model.cohesive_every", m["cohesive_every"]),
+                   ("equilibrate.cohesive_every", out["equilibrate"]["cohesive_every"])):
+        if k > 1 and m["kgc_cohesive"]:
+            raise ConfigError(f"'{key}' = {k} is not allowed with model.kgc_cohesive = true; "
+                              "the corrected cohesive force is summed every step")
+        if k > 1 and m["scheme"] != "leapfrog":
+            raise ConfigError(f"'{key}' = {k} is not allowed with model.scheme = {m['scheme']!r}; "
+                              "multiple time stepping needs the leapfrog")
     b = m["beta"]
     d = out["drop"]
     if d["mass"] / d["spacing"] ** 2 >= 1.0 / b:

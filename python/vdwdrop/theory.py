@@ -263,7 +263,7 @@ def planar_surface_tension(T, alpha=2.0, beta=0.5, k=1.0, H=2.7, kernel="hyperbo
 
     rho = rg + (rl - rg) * 0.5 * (1 - np.tanh(z / H))
     change = math.inf
-    for iteration in range(max_iterations):
+    for _ in range(max_iterations):
         new = inverse_mu_r(mu + 2 * alpha * smoothed(rho))
         change = float(np.abs(new - rho).max())
         rho = (1 - mixing) * rho + mixing * new
