@@ -23,6 +23,25 @@ void Integrator::force_pass()
     m_inv_rho.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) m_inv_rho[static_cast<std::size_t>(i)] = 1 / rho[i];
+#ifdef VDWDROP_LANES_AVX2
+    // What the force pass reads of each neighbour, as one 64-byte record (ForceRecord).
+    const Real* u = m_drop.velocities().data();
+    const Real* T = m_drop.temperature().data();
+    m_force_record.resize(8 * static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        const Mat2& P = m_stress_rho2[static_cast<std::size_t>(i)];
+        Real* r = m_force_record.data() + 8 * i;
+        r[ForceRecord::P00] = P(0, 0);
+        r[ForceRecord::P10] = P(1, 0);
+        r[ForceRecord::P11] = P(1, 1);
+        r[ForceRecord::T] = T[i];
+        r[ForceRecord::inv_rho] = m_inv_rho[static_cast<std::size_t>(i)];
+        r[ForceRecord::ux] = u[2 * i];
+        r[ForceRecord::uy] = u[2 * i + 1];
+        r[ForceRecord::rho] = rho[i];
+    }
+#endif
 #pragma omp parallel for schedule(static)
     for (Index c = 0; c < chunks; ++c) {
         if (m_p.delta > 0) {
@@ -84,6 +103,7 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
         const V p0 = load(pi[0]), p1 = load(pi[1]), p2 = load(pi[2]), p3 = load(pi[3]);
         const V vux = load(uix), vuy = load(uiy), vT = load(Ti), vrho = load(rhoi), vinv_rho = load(inv_rhoi);
         const V half = splat(0.5);
+        const Real* record = m_force_record.data();
         V vax = zero(), vay = zero(), vde = zero(), vdrho = zero();
         for (Index s = 0; s < slots; ++s) {
             const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
@@ -96,23 +116,23 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
                 Gx = fmadd(l00, gx, mul(l01, gy));
                 Gy = fmadd(l10, gx, mul(l11, gy));
             }
-            const V p00 = add(p0, gather_strided<4>(nb, Pp)), p10 = add(p1, gather_strided<4>(nb, Pp + 1));
-            const V p11 = add(p3, gather_strided<4>(nb, Pp + 3));
+            V rec[8];
+            gather_records(nb, record, rec);
+            const V p00 = add(p0, rec[ForceRecord::P00]), p10 = add(p1, rec[ForceRecord::P10]);
+            const V p11 = add(p3, rec[ForceRecord::P11]);
             const V PGx = fmadd(p00, Gx, mul(p10, Gy)), PGy = fmadd(p10, Gx, mul(p11, Gy));
             const V mj = UniformMass ? splat(m[0]) : gather(nb, m);
-            V ujx, ujy;
-            gather_xy(nb, u, ujx, ujy);
-            const V uxij = sub(vux, ujx), uyij = sub(vuy, ujy);
+            const V uxij = sub(vux, rec[ForceRecord::ux]), uyij = sub(vuy, rec[ForceRecord::uy]);
             vax = fmadd(mj, PGx, vax);
             vay = fmadd(mj, PGy, vay);
             vdrho = fmadd(mj, fmadd(uxij, Gx, mul(uyij, Gy)), vdrho);
             const V work = own_work ? fmadd(negate(mj), fmadd(uxij, fmadd(p0, Gx, mul(p2, Gy)), mul(uyij, fmadd(p1, Gx, mul(p3, Gy)))), vde)
                                     : fmadd(negate(mul(half, mj)), fmadd(uxij, PGx, mul(uyij, PGy)), vde);
             // heat_flux(kappa2, mj, heat, Ti, Tj, 1/rho_i, 1/rho_j), its last product fused with the sum.
-            const V heat = load(nb_heat + row), inv_rhoj = gather(nb, inv_rho);
-            vde = fmadd(mul(mul(mul(splat(kappa2), mj), negate(heat)), sub(gather(nb, T), vT)), mul(vinv_rho, inv_rhoj), work);
+            const V heat = load(nb_heat + row), inv_rhoj = rec[ForceRecord::inv_rho];
+            vde = fmadd(mul(mul(mul(splat(kappa2), mj), negate(heat)), sub(rec[ForceRecord::T], vT)), mul(vinv_rho, inv_rhoj), work);
             if constexpr (Diffusion)
-                vdrho = fmadd(mul(mul(mul(splat(diffusion), sub(gather(nb, rho), vrho)), negate(heat)), mj), inv_rhoj, vdrho);
+                vdrho = fmadd(mul(mul(mul(splat(diffusion), sub(rec[ForceRecord::rho], vrho)), negate(heat)), mj), inv_rhoj, vdrho);
         }
         store(ax, vax);
         store(ay, vay);

@@ -281,7 +281,8 @@ private:
     Index m_rebuilds = 0;
     // Short-range pair data on the short Verlet list's slots: x_ij, W_ij, grad_i W_ij and the heat
     // term's factor (x_ij . grad_i W_ij) / (r^2 + eps h^2), all exactly zero for candidates at
-    // r >= 2h, so the passes over them need no branch.
+    // r >= 2h, so the passes over them need no branch. With the pair lanes, a pass that fuses the
+    // density rows leaves x_ij as it was: only density_pass reads it, after a pass that does not.
     std::vector<Real> m_short_dx, m_short_dy, m_short_w, m_short_gx, m_short_gy, m_short_heat;
     RowMatrixX2 m_acoh; //!< cohesive acceleration of the last evaluation (summed or extrapolated)
     CohesiveHistory m_coh;
@@ -293,6 +294,10 @@ private:
     std::vector<Mat2> m_stress_rho2; //!< S_i / rho_i^2, the stress term of the momentum equation
     std::vector<Real> m_V;
     std::vector<Real> m_inv_rho; //!< 1 / rho_i for the force pass's heat term
+    //! With the AVX2 lanes, the force pass reads its neighbours' data from one 64-byte record per
+    //! particle (m_force_record, fields in this order), which it fills first.
+    enum ForceRecord { P00, P10, P11, T, inv_rho, ux, uy, rho };
+    std::vector<Real> m_force_record;
     VectorX m_raw_density; //!< plain sums of the normalised summation density (scratch)
     Derivatives m_d;
     RowMatrixX2 m_half_u; //!< leapfrog half-step fields

@@ -4,15 +4,16 @@
     (VDWDROP_PAIR_LANES), 1/r comes from the hardware's approximate reciprocal square root and
     Newton steps, and r = r^2 (1/r): multiply-adds in place of a square root and a division, which
     are the pass's bottleneck otherwise (bench/README.md); the heat term's 1/(r^2 + eps h^2)
-    likewise comes from the approximate reciprocal and Newton steps. Both are within 2 ulp of the
-    correctly rounded values (tests/cpp/test_kernel.cc), so the pass's results differ from the
-    portable loops' at round-off only; each pair's values are a function of the pair alone, so
-    they do not depend on the thread count.
+    likewise comes from the approximate reciprocal and Newton steps. With AVX-512 both are within
+    2 ulp of the correctly rounded values; with AVX2 the estimate and its first Newton step are
+    taken in single precision, eight lanes in one register, and one step in double, to a relative
+    error below 1e-13 (tests/cpp/test_kernel.cc). So the pass's results differ from the portable
+    loops' at round-off only; each pair's values are a function of the pair alone, so they do not
+    depend on the thread count.
 
     Eight lanes are one __m512d with AVX-512 and two __m256d with AVX2; the arithmetic below is
-    written once over the small set of lane operations each instruction set defines. AVX-512's
-    estimates carry 14 bits, AVX2's (single-precision rsqrt and rcp) 12, so AVX2 takes one Newton
-    step more. Elsewhere, or when built with VDWDROP_PAIR_LANES=OFF (CMake), the portable loops run. */
+    written once over the small set of lane operations each instruction set defines. Elsewhere, or
+    when built with VDWDROP_PAIR_LANES=OFF (CMake), the portable loops run. */
 #pragma once
 
 #include "vdwdrop/Kernel.h"
@@ -165,6 +166,13 @@ inline Real reduce_add(V a) noexcept
     return _mm_cvtsd_f64(_mm_add_sd(t, _mm_unpackhi_pd(t, t)));
 }
 
+//! The eight lanes in single precision, in one register, and back.
+inline __m256 to_single(V a) noexcept
+{
+    return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm256_cvtpd_ps(a.lo)), _mm256_cvtpd_ps(a.hi), 1);
+}
+inline V to_double(__m256 a) noexcept { return {_mm256_cvtps_pd(_mm256_castps256_ps128(a)), _mm256_cvtps_pd(_mm256_extractf128_ps(a, 1))}; }
+
 //! Eight neighbours j, read with plain loads rather than AVX2's gathers (several micro-operations
 //! per element): base[j] is four scalar loads per half, and a pair (xy[2j], xy[2j + 1]) one 16-byte
 //! load, transposed in registers.
@@ -195,40 +203,60 @@ inline void gather_xy(const Neighbours& n, const Real* xy, V& x, V& y) noexcept
     gather_xy4(n.j + 4, xy, x.hi, y.hi);
 }
 
+//! The eight doubles of a per-particle record rec[8 j, ..., 8 j + 7] of eight neighbours j, one
+//! field per V: each half of four records (two 32-byte loads each) transposed in registers.
+inline void gather_records(const Neighbours& n, const Real* rec, V (&field)[8]) noexcept
+{
+    const auto transpose4 = [](const Real* r0, const Real* r1, const Real* r2, const Real* r3, __m256d* out) {
+        const __m256d a0 = _mm256_loadu_pd(r0), a1 = _mm256_loadu_pd(r1), a2 = _mm256_loadu_pd(r2), a3 = _mm256_loadu_pd(r3);
+        const __m256d t0 = _mm256_unpacklo_pd(a0, a1), t1 = _mm256_unpackhi_pd(a0, a1); // (f0 f0 | f2 f2), (f1 f1 | f3 f3)
+        const __m256d t2 = _mm256_unpacklo_pd(a2, a3), t3 = _mm256_unpackhi_pd(a2, a3);
+        out[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+        out[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+        out[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+        out[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+    };
+    const std::int32_t* j = n.j;
+    for (int half = 0; half < 2; ++half) {
+        const Real* r[4];
+        for (int k = 0; k < 4; ++k) r[k] = rec + 8 * static_cast<std::ptrdiff_t>(j[4 * half + k]);
+        __m256d lo[4], hi[4];
+        transpose4(r[0], r[1], r[2], r[3], lo);
+        transpose4(r[0] + 4, r[1] + 4, r[2] + 4, r[3] + 4, hi);
+        for (int f = 0; f < 4; ++f) {
+            (half == 0 ? field[f].lo : field[f].hi) = lo[f];
+            (half == 0 ? field[4 + f].lo : field[4 + f].hi) = hi[f];
+        }
+    }
+}
+
 //! The lanes k < live (a tail: 1 <= live < 8) as 32-bit masks.
 inline __m256i first_lanes_32(Index live) noexcept
 {
     return _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(live)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
 }
-//! s >= FLT_MIN, where the single-precision estimates hold: squared pair distances below
-//! 1.2e-38 count as coincident. (Above FLT_MAX the estimate is 0, and so the result: such a pair
-//! is beyond every support.)
-inline Mask float_normal(V s) noexcept
-{
-    const __m256d lo = _mm256_set1_pd(1.1754943508222875e-38);
-    return {_mm256_cmp_pd(s.lo, lo, _CMP_GE_OQ), _mm256_cmp_pd(s.hi, lo, _CMP_GE_OQ)};
-}
-
-//! 1/sqrt(s) for s >= FLT_MIN, 0 below: y0 = rsqrt(s) in single precision (relative
-//! error < 1.5 2^-12), two Newton steps y <- y (3/2 - s y^2 / 2) (error < 6e-14), and a last step
-//! y <- y + y (1/2 - s y^2 / 2) that adds its small correction with one rounding.
+//! 1/sqrt(s) to a relative error below 1e-13 (tests/cpp/test_kernel.cc): rsqrt of max(s, FLT_MIN)
+//! in single precision (relative error < 1.5 2^-12) and one Newton step y <- y (3/2 - s y^2 / 2)
+//! there, eight lanes in one register (< 3e-7), then one step y <- y + y (1/2 - s y^2 / 2) in
+//! double. Below FLT_MIN (coincident particles, padding slots with x_ij = 0) the result is finite,
+//! so a gradient factor times x_ij = 0 is exactly 0. (Above FLT_MAX it is NaN: no pair of the
+//! lists is that far apart.)
 inline V inverse_sqrt(V s) noexcept
 {
-    const V half_s = mul(splat(0.5), s);
-    V y{_mm256_cvtps_pd(_mm_rsqrt_ps(_mm256_cvtpd_ps(s.lo))), _mm256_cvtps_pd(_mm_rsqrt_ps(_mm256_cvtpd_ps(s.hi)))};
-    y = mul(y, fnmadd(mul(half_s, y), y, splat(1.5)));
-    y = mul(y, fnmadd(mul(half_s, y), y, splat(1.5)));
-    y = fmadd(y, fnmadd(mul(half_s, y), y, splat(0.5)), y);
-    return keep(float_normal(s), y);
+    const __m256 sf = _mm256_max_ps(to_single(s), _mm256_set1_ps(1.17549435e-38f));
+    const __m256 yf = _mm256_rsqrt_ps(sf);
+    const __m256 half_sf = _mm256_mul_ps(_mm256_set1_ps(0.5f), sf);
+    const V y = to_double(_mm256_mul_ps(yf, _mm256_fnmadd_ps(_mm256_mul_ps(half_sf, yf), yf, _mm256_set1_ps(1.5f))));
+    return fmadd(y, fnmadd(mul(mul(splat(0.5), s), y), y, splat(0.5)), y);
 }
 
-//! 1/d for d in [FLT_MIN, FLT_MAX]: y0 = rcp(d) in single precision (relative error < 1.5 2^-12)
-//! and three Newton steps y <- y + y (1 - d y), each adding its correction with one rounding.
+//! 1/d for d in [FLT_MIN, FLT_MAX] to a relative error below 1e-13: rcp in single precision
+//! (relative error < 1.5 2^-12) and one Newton step y <- y + y (1 - d y) there, then one in double.
 inline V reciprocal(V d) noexcept
 {
-    V y{_mm256_cvtps_pd(_mm_rcp_ps(_mm256_cvtpd_ps(d.lo))), _mm256_cvtps_pd(_mm_rcp_ps(_mm256_cvtpd_ps(d.hi)))};
-    y = fmadd(y, fnmadd(d, y, splat(1)), y);
-    y = fmadd(y, fnmadd(d, y, splat(1)), y);
+    const __m256 df = to_single(d);
+    const __m256 e = _mm256_rcp_ps(df);
+    const V y = to_double(_mm256_fmadd_ps(e, _mm256_fnmadd_ps(df, e, _mm256_set1_ps(1.f)), e));
     return fmadd(y, fnmadd(d, y, splat(1)), y);
 }
 #endif // VDWDROP_LANES_AVX2

@@ -16,10 +16,11 @@ struct RowSums {
     lanes::V a00, a01, a10, a11, b00, b01, b10, b11;
 };
 
-//! Short-range pair data of one slot of a short-list chunk (its 8 rows in the 8 lanes): x_ij,
-//! grad_i W_ij = (x_ij / r) dW/dr, the heat factor x_ij.grad_i W_ij / (r^2 + reg) and, with
-//! Weights, W_ij. With Density, adds the slot to the rows' A_i and B_i with the operations of
-//! density_rows, in its slot order (the same bits).
+//! Short-range pair data of one slot of a short-list chunk (its 8 rows in the 8 lanes):
+//! grad_i W_ij = (x_ij / r) dW/dr, the heat factor x_ij.grad_i W_ij / (r^2 + reg), with Weights
+//! W_ij, and x_ij where no Density. With Density, adds the slot to the rows' A_i and B_i with the
+//! operations of density_rows, in its slot order (the same bits), and stores no x_ij, which only
+//! the separate density pass reads.
 template <KernelType K, bool Weights, bool Density>
 inline void short_slot_lanes(const Real* x, const std::int32_t* j_of, lanes::V xi, lanes::V yi, Real ws, Real gs,
                              Real ihs, Real reg, Real* dx_out, Real* dy_out, Real* w_out, Real* gx_out, Real* gy_out,
@@ -35,8 +36,10 @@ inline void short_slot_lanes(const Real* x, const std::int32_t* j_of, lanes::V x
     const V inv_r = inverse_sqrt(r2); // coincident particles exert no gradient
     const V f = mul(splat(gs), Shape<K>::df_over_r(r2, inv_r, ihs));
     const V gx = mul(f, dx), gy = mul(f, dy);
-    store(dx_out, dx);
-    store(dy_out, dy);
+    if constexpr (!Density) { // only a separate density pass (density_rows) reads x_ij back
+        store(dx_out, dx);
+        store(dy_out, dy);
+    }
     if constexpr (Weights) {
         const V R = mul(mul(r2, inv_r), splat(ihs));
         store(w_out, mul(splat(ws), Shape<K>::f(R)));
@@ -64,8 +67,9 @@ inline void short_slot_lanes(const Real* x, const std::int32_t* j_of, lanes::V x
     }
 }
 
-//! Cohesive sum of one long-list row, sum_j m_j dW^H/dr (x_ij / r), eight slots at a time (a
-//! masked tail), the lanes' partial sums added in a fixed tree.
+//! Cohesive sum of one long-list row, sum_j f'(R^H)/r x_ij (UniformMass: m_0 is the caller's)
+//! or sum_j m_j f'(R^H)/r x_ij, eight slots at a time (a masked tail), the lanes' partial sums
+//! added in a fixed tree.
 template <KernelType K, bool UniformMass>
 inline Vec2 cohesive_row_lanes(const Real* x, const Real* m, const std::int32_t* j_of, Index count, Real xs, Real ys,
                                Real ihl) noexcept
@@ -79,9 +83,8 @@ inline Vec2 cohesive_row_lanes(const Real* x, const Real* m, const std::int32_t*
         const RowSlots slots = row_slots(x, j_of, p, count, xi, yi, tail);
         const V dx = slots.dx, dy = slots.dy;
         const V r2 = fmadd(dx, dx, mul(dy, dy));
-        const V inv_r = inverse_sqrt(r2);
-        const V mj = UniformMass ? splat(m[0]) : row_masses(slots, m);
-        const V fl = mul(mj, Shape<K>::df_over_r(r2, inv_r, ihl));
+        V fl = Shape<K>::df_over_r(r2, inverse_sqrt(r2), ihl);
+        if constexpr (!UniformMass) fl = mul(row_masses(slots, m), fl);
         ax = fmadd(fl, dx, ax);
         ay = fmadd(fl, dy, ay);
     }
@@ -265,8 +268,13 @@ template <KernelType K> void Integrator::pair_pass_impl(PairPassMode mode)
                 }
             }
 #endif
-            m_acoh(i, 0) = gl * ax;
-            m_acoh(i, 1) = gl * ay;
+#ifdef VDWDROP_PAIR_LANES
+            const Real scale = uniform_mass ? gl * m0 : gl;
+#else
+            const Real scale = gl;
+#endif
+            m_acoh(i, 0) = scale * ax;
+            m_acoh(i, 1) = scale * ay;
         }
     }
 }

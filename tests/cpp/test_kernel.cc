@@ -96,6 +96,7 @@ TEST_CASE(bad_kernel_arguments_throw)
 }
 
 #ifdef VDWDROP_PAIR_LANES
+#ifdef VDWDROP_LANES_AVX512
 namespace {
 std::int64_t ulps_apart(double a, double b)
 {
@@ -121,22 +122,50 @@ template <class Lane, class Exact> std::int64_t worst_ulps(Lane lane, Exact exac
     }
     return worst;
 }
+#endif
 
-TEST_CASE(lane_inverse_sqrt_within_two_ulp)
+//! The largest relative error of a lane function against `exact`, over 200 000 eight-lane
+//! vectors of values 10^(-12 ... 12).
+template <class Lane, class Exact> double worst_relative(Lane lane, Exact exact, std::uint64_t seed)
 {
-    // The pair pass's 1/r (PairLanes.h) against the correctly rounded 1 / sqrt(s), over the range
-    // of squared pair distances and beyond; 0 for s = 0.
-    CHECK(worst_ulps([](vdwdrop::lanes::V s) { return vdwdrop::lanes::inverse_sqrt(s); },
-                     [](double s) { return 1 / std::sqrt(s); }, 7) <= 2);
-    double zero[8] = {}, y[8];
-    vdwdrop::lanes::store(y, vdwdrop::lanes::inverse_sqrt(vdwdrop::lanes::load(zero)));
-    CHECK(y[0] == 0.0 && y[7] == 0.0);
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> exponent(-12, 12);
+    double worst = 0;
+    for (int n = 0; n < 200000; ++n) {
+        double s[8], y[8];
+        for (double& v : s) v = std::pow(10.0, exponent(rng));
+        vdwdrop::lanes::store(y, lane(vdwdrop::lanes::load(s)));
+        for (int k = 0; k < 8; ++k) worst = std::max(worst, std::abs(y[k] / exact(s[k]) - 1));
+    }
+    return worst;
 }
 
-TEST_CASE(lane_reciprocal_within_two_ulp)
+TEST_CASE(lane_inverse_sqrt_within_1e13)
 {
-    // The heat term's 1/(r^2 + eps h^2) (PairLanes.h) against the correctly rounded 1/d.
-    CHECK(worst_ulps([](vdwdrop::lanes::V d) { return vdwdrop::lanes::reciprocal(d); }, [](double d) { return 1 / d; }, 11) <= 2);
+    // The pair pass's 1/r (PairLanes.h) against 1 / sqrt(s), over the range of squared pair
+    // distances and beyond: relative error below 1e-13 (measured 5.7e-14 with AVX2), within 2 ulp
+    // with AVX-512; finite for s = 0.
+    const auto lane = [](vdwdrop::lanes::V s) { return vdwdrop::lanes::inverse_sqrt(s); };
+    const auto exact = [](double s) { return 1 / std::sqrt(s); };
+    CHECK(worst_relative(lane, exact, 7) < 1e-13);
+#ifdef VDWDROP_LANES_AVX512
+    CHECK(worst_ulps(lane, exact, 7) <= 2);
+#endif
+    double zero[8] = {}, y[8];
+    vdwdrop::lanes::store(y, vdwdrop::lanes::inverse_sqrt(vdwdrop::lanes::load(zero)));
+    CHECK(std::isfinite(y[0]) && std::isfinite(y[7]) && 0.0 * y[0] == 0.0);
+}
+
+TEST_CASE(lane_reciprocal_within_1e13)
+{
+    // The heat term's 1/(r^2 + eps h^2) (PairLanes.h) against 1/d: relative error below 1e-13,
+    // within 2 ulp with AVX-512.
+    const auto lane = [](vdwdrop::lanes::V d) { return vdwdrop::lanes::reciprocal(d); };
+    const auto exact = [](double d) { return 1 / d; };
+    CHECK(worst_relative(lane, exact, 11) < 1e-13);
+#ifdef VDWDROP_LANES_AVX512
+    CHECK(worst_ulps(lane, exact, 11) <= 2);
+#endif
 }
 
 template <vdwdrop::KernelType K> void check_lane_shape()
@@ -188,10 +217,17 @@ template <vdwdrop::KernelType K> double lane_gradient_factor_error(double h)
 
 TEST_CASE(lane_gradient_factor_matches_the_scalar_shape)
 {
+    // With AVX-512 1/r is within 2 ulp (measured errors <= 6.8e-15); with AVX2 within 1e-13,
+    // times the scale of the outer forms' terms (24, 6, 1): measured <= 5.3e-13, 1.3e-13, 4.6e-14.
+#ifdef VDWDROP_LANES_AVX512
+    const double bound[3] = {2e-14, 2e-14, 2e-14};
+#else
+    const double bound[3] = {1e-12, 3e-13, 1e-13};
+#endif
     for (double h : {1.35, 2.7, 0.4}) {
-        CHECK(lane_gradient_factor_error<vdwdrop::KernelType::Hyperbolic>(h) < 2e-14); // measured <= 6.8e-15
-        CHECK(lane_gradient_factor_error<vdwdrop::KernelType::CubicSpline>(h) < 2e-14); // measured <= 6.8e-15
-        CHECK(lane_gradient_factor_error<vdwdrop::KernelType::WendlandC2>(h) < 2e-14); // measured <= 6.8e-15
+        CHECK(lane_gradient_factor_error<vdwdrop::KernelType::Hyperbolic>(h) < bound[0]);
+        CHECK(lane_gradient_factor_error<vdwdrop::KernelType::CubicSpline>(h) < bound[1]);
+        CHECK(lane_gradient_factor_error<vdwdrop::KernelType::WendlandC2>(h) < bound[2]);
     }
 }
 #endif
