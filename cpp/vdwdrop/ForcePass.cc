@@ -27,11 +27,12 @@ void Integrator::force_pass()
     // What the force pass reads of each neighbour, as one 64-byte record (ForceRecord).
     const Real* u = m_drop.velocities().data();
     const Real* T = m_drop.temperature().data();
-    m_force_record.resize(8 * static_cast<std::size_t>(n));
+    m_force_record_storage.resize(8 * static_cast<std::size_t>(n) + 8); // room to align to 64 bytes
+    Real* records = force_records();
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Mat2& P = m_stress_rho2[static_cast<std::size_t>(i)];
-        Real* r = m_force_record.data() + 8 * i;
+        Real* r = records + 8 * i;
         r[ForceRecord::P00] = P(0, 0);
         r[ForceRecord::P10] = P(1, 0);
         r[ForceRecord::P11] = P(1, 1);
@@ -103,7 +104,7 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
         const V p0 = load(pi[0]), p1 = load(pi[1]), p2 = load(pi[2]), p3 = load(pi[3]);
         const V vux = load(uix), vuy = load(uiy), vT = load(Ti), vrho = load(rhoi), vinv_rho = load(inv_rhoi);
         const V half = splat(0.5);
-        const Real* record = m_force_record.data();
+        const Real* record = force_records();
         V vax = zero(), vay = zero(), vde = zero(), vdrho = zero();
         for (Index s = 0; s < slots; ++s) {
             const std::size_t row = base + static_cast<std::size_t>(s * kLanes);

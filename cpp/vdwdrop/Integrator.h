@@ -295,9 +295,16 @@ private:
     std::vector<Real> m_V;
     std::vector<Real> m_inv_rho; //!< 1 / rho_i for the force pass's heat term
     //! With the AVX2 lanes, the force pass reads its neighbours' data from one 64-byte record per
-    //! particle (m_force_record, fields in this order), which it fills first.
-    enum ForceRecord { P00, P10, P11, T, inv_rho, ux, uy, rho };
-    std::vector<Real> m_force_record;
+    //! particle, aligned to a cache line (force_records(), these fields), which it fills first.
+    struct ForceRecord {
+        static constexpr int P00 = 0, P10 = 1, P11 = 2, T = 3, inv_rho = 4, ux = 5, uy = 6, rho = 7;
+    };
+    std::vector<Real> m_force_record_storage;
+    Real* force_records() noexcept
+    {
+        const auto address = reinterpret_cast<std::uintptr_t>(m_force_record_storage.data());
+        return m_force_record_storage.data() + (64 - address % 64) % 64 / sizeof(Real);
+    }
     VectorX m_raw_density; //!< plain sums of the normalised summation density (scratch)
     Derivatives m_d;
     RowMatrixX2 m_half_u; //!< leapfrog half-step fields

@@ -6,10 +6,10 @@
     are the pass's bottleneck otherwise (bench/README.md); the heat term's 1/(r^2 + eps h^2)
     likewise comes from the approximate reciprocal and Newton steps. With AVX-512 both are within
     2 ulp of the correctly rounded values; with AVX2 the estimate and its first Newton step are
-    taken in single precision, eight lanes in one register, and one step in double, to a relative
-    error below 1e-13 (tests/cpp/test_kernel.cc). So the pass's results differ from the portable
-    loops' at round-off only; each pair's values are a function of the pair alone, so they do not
-    depend on the thread count.
+    taken in single precision, eight lanes in one register, and one step in double, to relative
+    errors below 3e-13 and 1e-13 (tests/cpp/test_kernel.cc). So the pass's results differ from the
+    portable loops' at round-off only; each pair's values are a function of the pair alone, so they
+    do not depend on the thread count.
 
     Eight lanes are one __m512d with AVX-512 and two __m256d with AVX2; the arithmetic below is
     written once over the small set of lane operations each instruction set defines. Elsewhere, or
@@ -235,10 +235,10 @@ inline __m256i first_lanes_32(Index live) noexcept
 {
     return _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(live)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
 }
-//! 1/sqrt(s) to a relative error below 1e-13 (tests/cpp/test_kernel.cc): rsqrt of max(s, FLT_MIN)
-//! in single precision (relative error < 1.5 2^-12) and one Newton step y <- y (3/2 - s y^2 / 2)
-//! there, eight lanes in one register (< 3e-7), then one step y <- y + y (1/2 - s y^2 / 2) in
-//! double. Below FLT_MIN (coincident particles, padding slots with x_ij = 0) the result is finite,
+//! 1/sqrt(s) to a relative error below 3e-13 (tests/cpp/test_kernel.cc): rsqrt of max(s, FLT_MIN)
+//! in single precision (relative error e0 < 1.5 2^-12) and one Newton step y <- y (3/2 - s y^2 / 2)
+//! there, eight lanes in one register (e1 ~ 1.5 e0^2 plus rounding, < 4.5e-7), then one step
+//! y <- y + y (1/2 - s y^2 / 2) in double (1.5 e1^2). Below FLT_MIN (coincident particles, padding slots with x_ij = 0) the result is finite,
 //! so a gradient factor times x_ij = 0 is exactly 0. (Above FLT_MAX it is NaN: no pair of the
 //! lists is that far apart.)
 inline V inverse_sqrt(V s) noexcept

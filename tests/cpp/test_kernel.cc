@@ -135,19 +135,23 @@ template <class Lane, class Exact> double worst_relative(Lane lane, Exact exact,
         double s[8], y[8];
         for (double& v : s) v = std::pow(10.0, exponent(rng));
         vdwdrop::lanes::store(y, lane(vdwdrop::lanes::load(s)));
-        for (int k = 0; k < 8; ++k) worst = std::max(worst, std::abs(y[k] / exact(s[k]) - 1));
+        for (int k = 0; k < 8; ++k) {
+            const double e = std::abs(y[k] / exact(s[k]) - 1);
+            if (!(e <= worst)) worst = e; // a NaN counts as the worst
+        }
     }
     return worst;
 }
 
-TEST_CASE(lane_inverse_sqrt_within_1e13)
+TEST_CASE(lane_inverse_sqrt_within_3e13)
 {
     // The pair pass's 1/r (PairLanes.h) against 1 / sqrt(s), over the range of squared pair
-    // distances and beyond: relative error below 1e-13 (measured 5.7e-14 with AVX2), within 2 ulp
-    // with AVX-512; finite for s = 0.
+    // distances and beyond: with AVX2 a relative error below 3e-13 for any estimate within the
+    // documented 1.5 2^-12 (measured 5.7e-14 on the AMD EPYC), within 2 ulp with AVX-512; finite
+    // for s = 0.
     const auto lane = [](vdwdrop::lanes::V s) { return vdwdrop::lanes::inverse_sqrt(s); };
     const auto exact = [](double s) { return 1 / std::sqrt(s); };
-    CHECK(worst_relative(lane, exact, 7) < 1e-13);
+    CHECK(worst_relative(lane, exact, 7) < 3e-13);
 #ifdef VDWDROP_LANES_AVX512
     CHECK(worst_ulps(lane, exact, 7) <= 2);
 #endif
@@ -158,8 +162,8 @@ TEST_CASE(lane_inverse_sqrt_within_1e13)
 
 TEST_CASE(lane_reciprocal_within_1e13)
 {
-    // The heat term's 1/(r^2 + eps h^2) (PairLanes.h) against 1/d: relative error below 1e-13,
-    // within 2 ulp with AVX-512.
+    // The heat term's 1/(r^2 + eps h^2) (PairLanes.h) against 1/d: relative error below 1e-13
+    // (measured 3.4e-14 on the AMD EPYC), within 2 ulp with AVX-512.
     const auto lane = [](vdwdrop::lanes::V d) { return vdwdrop::lanes::reciprocal(d); };
     const auto exact = [](double d) { return 1 / d; };
     CHECK(worst_relative(lane, exact, 11) < 1e-13);
@@ -180,8 +184,8 @@ template <vdwdrop::KernelType K> void check_lane_shape()
         vdwdrop::lanes::store(f, vdwdrop::lanes::Shape<K>::f(vdwdrop::lanes::load(R)));
         vdwdrop::lanes::store(df, vdwdrop::lanes::Shape<K>::df(vdwdrop::lanes::load(R)));
         for (int k = 0; k < 8; ++k) {
-            worst = std::max(worst, std::abs(f[k] - KernelShape<K>::f(R[k])));
-            worst = std::max(worst, std::abs(df[k] - KernelShape<K>::df(R[k])));
+            for (const double e : {std::abs(f[k] - KernelShape<K>::f(R[k])), std::abs(df[k] - KernelShape<K>::df(R[k]))})
+                if (!(e <= worst)) worst = e; // a NaN counts as the worst
             if (R[k] >= 2) CHECK(f[k] == 0.0 && df[k] == 0.0);
         }
     }
@@ -208,7 +212,8 @@ template <vdwdrop::KernelType K> double lane_gradient_factor_error(double h)
         vdwdrop::lanes::store(y, vdwdrop::lanes::Shape<K>::df_over_r(s, vdwdrop::lanes::inverse_sqrt(s), 1 / h));
         for (int k = 0; k < 8; ++k) {
             const double r = std::sqrt(r2[k]);
-            worst = std::max(worst, std::abs(y[k] - KernelShape<K>::df(r / h) / r) * r);
+            const double e = std::abs(y[k] - KernelShape<K>::df(r / h) / r) * r;
+            if (!(e <= worst)) worst = e; // a NaN counts as the worst
             if (r >= 2 * h * (1 + 1e-15)) CHECK(y[k] == 0.0);
         }
     }
@@ -217,12 +222,14 @@ template <vdwdrop::KernelType K> double lane_gradient_factor_error(double h)
 
 TEST_CASE(lane_gradient_factor_matches_the_scalar_shape)
 {
-    // With AVX-512 1/r is within 2 ulp (measured errors <= 6.8e-15); with AVX2 within 1e-13,
-    // times the scale of the outer forms' terms (24, 6, 1): measured <= 5.3e-13, 1.3e-13, 4.6e-14.
+    // With AVX-512 1/r is within 2 ulp (measured errors <= 6.8e-15); with AVX2 within a relative
+    // 3e-13, times the scale of the outer forms' terms (24, 6, 1): bounds 7.2e-12, 1.8e-12 and
+    // 3e-13 (measured on the AMD EPYC, here <= 5.3e-13, 1.3e-13, 4.6e-14; over 2 million random r
+    // 1.2e-12, 3.2e-13, 7.1e-14).
 #ifdef VDWDROP_LANES_AVX512
     const double bound[3] = {2e-14, 2e-14, 2e-14};
 #else
-    const double bound[3] = {1e-12, 3e-13, 1e-13};
+    const double bound[3] = {7.2e-12, 1.8e-12, 3e-13};
 #endif
     for (double h : {1.35, 2.7, 0.4}) {
         CHECK(lane_gradient_factor_error<vdwdrop::KernelType::Hyperbolic>(h) < bound[0]);
