@@ -91,7 +91,7 @@ OPTIONS: list[Option] = [
     Option("model.force_dt", bool, False, "-", "Run even when dt exceeds the stability limits of physics.md section 6 at the liquid density of drop.temperature (otherwise refused)."),
     Option("model.heat_regulariser", float, _MODEL["heat_regulariser"], "-", "eps in the heat-conduction denominator r^2 + eps h^2.", "> 0", _pos),
     Option("model.skin", float, _MODEL["skin"], "length", "Skin of the long Verlet list, for speed (it changes results at round-off only; the short list's is min(0.2, skin)).", ">= 0", _nonneg),
-    Option("model.cohesive_every", int, _MODEL["cohesive_every"], "steps", "Multiple time stepping: sum the cohesive force every this many steps, extrapolated linearly between (1 = every step, the exact scheme; leapfrog only; validated in docs/validation.md).", ">= 1", lambda v: v >= 1),
+    Option("model.cohesive_every", int, _MODEL["cohesive_every"], "steps", "Multiple time stepping: sum the cohesive force every this many steps, extrapolated linearly between (1 = every step, the exact scheme; leapfrog only). At lambda0 = 4 it keeps the period and damping within round-off for k up to 20, but the energy drifts 6-270 times faster than with the exact force (docs/validation.md).", ">= 1", lambda v: v >= 1),
     # drop: the initial lattice
     Option("drop.nx", int, 50, "particles", "Lattice columns.", ">= 2", lambda v: v >= 2),
     Option("drop.ny", int, 50, "particles", "Lattice rows.", ">= 2", lambda v: v >= 2),
