@@ -120,6 +120,18 @@ void Integrator::step_predictor_corrector()
 void Integrator::check_state(const char* where) const
 {
     const Drop& d = m_drop;
+    // Every step passes: one parallel sweep says so; only a failure looks for the first bad particle.
+    const Real* x = d.positions().data();
+    const Real* u = d.velocities().data();
+    const Real* rho = d.density().data();
+    const Real* T = d.temperature().data();
+    const Real inv_b = m_inv_b;
+    bool sound = true;
+#pragma omp parallel for schedule(static) reduction(&& : sound)
+    for (Index i = 0; i < d.size(); ++i)
+        sound = sound && std::isfinite(x[2 * i]) && std::isfinite(x[2 * i + 1]) && std::isfinite(u[2 * i]) &&
+                std::isfinite(u[2 * i + 1]) && rho[i] > 0 && rho[i] < inv_b && T[i] >= 0 && std::isfinite(T[i]);
+    if (sound) return;
     for (Index i = 0; i < d.size(); ++i) {
         const char* quantity = nullptr;
         Real value = 0;
