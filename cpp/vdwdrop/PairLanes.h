@@ -238,9 +238,9 @@ inline __m256i first_lanes_32(Index live) noexcept
 //! 1/sqrt(s) to a relative error below 3e-13 (tests/cpp/test_kernel.cc): rsqrt of max(s, FLT_MIN)
 //! in single precision (relative error e0 < 1.5 2^-12) and one Newton step y <- y (3/2 - s y^2 / 2)
 //! there, eight lanes in one register (e1 ~ 1.5 e0^2 plus rounding, < 4.5e-7), then one step
-//! y <- y + y (1/2 - s y^2 / 2) in double (1.5 e1^2). Below FLT_MIN (coincident particles, padding slots with x_ij = 0) the result is finite,
-//! so a gradient factor times x_ij = 0 is exactly 0. (Above FLT_MAX it is NaN: no pair of the
-//! lists is that far apart.)
+//! y <- y + y (1/2 - s y^2 / 2) in double (1.5 e1^2). Below FLT_MIN (coincident particles,
+//! padding slots with x_ij = 0) the result is finite, so a gradient factor times x_ij = 0 is
+//! exactly 0. (Above FLT_MAX it is NaN: no pair of the lists is that far apart.)
 inline V inverse_sqrt(V s) noexcept
 {
     const __m256 sf = _mm256_max_ps(to_single(s), _mm256_set1_ps(1.17549435e-38f));
