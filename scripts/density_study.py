@@ -16,7 +16,7 @@ free for --t-free; the fitted period and damping are printed beside the damped R
 
     .venv/bin/python scripts/density_study.py [--n 30] [--t-end 300] [--report 100,200,300]
                                               [--treatments NAME,...] [--starts summation,uniform]
-                                              [--work own|symmetric] [--eta 1] [--kgc] [--kgc-held]
+                                              [--work own|symmetric] [--eta 1] [--kgc] [--kgc-held] [--kgc-form mean]
                                               [--oscillate LAMBDA --t-free 300 [--free-density NAME]]
                                               [--shear 1.2,2,3,4,5] [--laplace 20,30,40,50,60]
                                               [--spacing 0.75] [--dt DT] [--h H] [--workers 2]
@@ -156,6 +156,7 @@ def main():
     ap.add_argument("--eta", type=float, default=1.0)
     ap.add_argument("--kgc", action="store_true", help="KGC in the free run")
     ap.add_argument("--kgc-held", action="store_true", help="KGC while the drop condenses and is held")
+    ap.add_argument("--kgc-form", choices=("variational", "mean"), default="variational", help="how KGC's L enters the pair terms")
     ap.add_argument("--oscillate", type=float, default=0.0)
     ap.add_argument("--shear", help="comma-separated aspect ratios: the held drop's summed densities after each shear")
     ap.add_argument("--t-free", type=float, default=300.0)
@@ -170,7 +171,7 @@ def main():
                     "start, each reported at the last report time, and Laplace's fit P = sigma / R + c over them")
     a = ap.parse_args()
     report = [float(t) for t in a.report.split(",") if float(t) <= a.t_end]
-    extra = dict(work=a.work, eta=a.eta, kgc=a.kgc, free_density=a.free_density, late_damping=a.late_damping,
+    extra = dict(work=a.work, kgc_form=a.kgc_form, eta=a.eta, kgc=a.kgc, free_density=a.free_density, late_damping=a.late_damping,
                  kgc_held=a.kgc_held, spacing=a.spacing, dt=a.dt, h=a.h, shear=[float(v) for v in a.shear.split(",")] if a.shear else None)
     osc = (a.oscillate, a.t_free) if a.oscillate else None
     jobs = [(t, s, a.n, a.t_end, report, extra, osc) for t in a.treatments.split(",") for s in a.starts.split(",")]

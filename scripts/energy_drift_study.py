@@ -19,6 +19,6 @@ if __name__ == "__main__":
     print(f"threads {vdwdrop.get_num_threads()}")
     print("| variant | relative drift of E over t = 10 |\n|---|---|")
     for kw in [dict(), dict(dt=0.0025), dict(dt=0.00125), dict(scheme="predictor_corrector"),
-               dict(kgc=True), dict(density="normalised_summation"), dict(density="summation"),
+               dict(kgc=True), dict(kgc=True, kgc_form="mean"), dict(density="normalised_summation"), dict(density="summation"),
                dict(work="symmetric"), dict(shepard_every=20), dict(delta=0.1)]:
         print(f"| {kw or 'defaults (leapfrog, dt = 0.005)'} | {drift(**kw):.2e} |")

@@ -1,7 +1,7 @@
 """How the 50 x 50 lattice condenses under the thermostat (T = 0.2) with damping 1 for t < 10 and
 `late` damping after, with and without KGC, with the equilibration's density treatment
 (normalised summation, unless the variant sets `density`): kinetic energy, interior density,
-roundness over time.
+roundness over time (KGC in both its forms).
 
     .venv/bin/python scripts/equilibration_study.py            # both variants, one after the other
     .venv/bin/python scripts/equilibration_study.py '{"kgc": true}' 0.1
@@ -30,7 +30,7 @@ def study(kw, late=0.1, t_end=150.0, every=20.0):
 
 
 if __name__ == "__main__":
-    variants = [(json.loads(sys.argv[1]), float(sys.argv[2]))] if len(sys.argv) > 2 else [({"kgc": True}, 0.1), ({"kgc": False}, 0.1)]
+    variants = [(json.loads(sys.argv[1]), float(sys.argv[2]))] if len(sys.argv) > 2 else [({"kgc": True}, 0.1), ({"kgc": True, "kgc_form": "mean"}, 0.1), ({"kgc": False}, 0.1)]
     print(f"threads {vdwdrop.get_num_threads()}")
     for kw, late in variants:
         print(f"\n{kw}, late damping {late}\n\n| t | kinetic | interior density | roundness |\n|---|---|---|---|")

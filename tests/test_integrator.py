@@ -135,7 +135,8 @@ def test_kgc_cohesive_needs_the_cohesive_force_every_step(drop_factory):
         vdwdrop.Integrator(drop_factory(4), kgc_cohesive=True, cohesive_every=2)
 
 
-@pytest.mark.parametrize("kw", [{}, {"kgc": True, "density": "normalised_summation"}, {"kgc": True, "kgc_cohesive": True}])
+@pytest.mark.parametrize("kw", [{}, {"kgc": True, "density": "normalised_summation"}, {"kgc": True, "kgc_cohesive": True},
+                                {"kgc": True, "kgc_form": "mean"}])
 def test_bitwise_identical_for_one_two_and_three_threads(drop_factory, kw):
     # Three threads split the rows and chunks at other places than one or two (on any core count).
     results = []
@@ -217,7 +218,7 @@ GOOD = dict(dt=0.005, kernel="hyperbolic", h=1.35, H=2.7, alpha=2.0, beta=0.5, k
     [("dt", 0.0), ("dt", -1.0), ("dt", np.nan), ("kernel", "gauss"), ("h", 0.0), ("H", 1.0), ("H", -2.0),
      ("alpha", -1.0), ("beta", 0.0), ("k", 0.0), ("xi", -2.0), ("kappa", -1.0), ("eta", -0.1), ("zeta", -0.1),
      ("shepard_every", -1), ("thermostat", 0.0), ("thermostat", -0.2), ("damping", -1.0), ("scheme", "rk9"),
-     ("heat_regulariser", 0.0), ("skin", -0.1), ("kgc_none", 0.9), ("density", "sph"), ("work", "half"),
+     ("heat_regulariser", 0.0), ("skin", -0.1), ("kgc_none", 0.9), ("density", "sph"), ("work", "half"), ("kgc_form", "own"),
      ("shepard_full", -1.0), ("delta", -0.1), ("delta_sound_speed", 0.0)],
 )
 def test_bad_parameter_raises_value_error_naming_it(key, value):

@@ -45,6 +45,7 @@ py::dict parameters_dict(const Parameters& p)
     d["kgc_none"] = p.kgc_none;
     d["kgc_full"] = p.kgc_full;
     d["kgc_cohesive"] = p.kgc_cohesive;
+    d["kgc_form"] = p.kgc_form;
     d["skin"] = p.skin;
     d["density"] = p.density;
     d["work"] = p.work;
@@ -121,6 +122,9 @@ heat_regulariser : ε in the heat-conduction denominator r² + ε h² (0.01)
 kgc_cohesive : kernel gradient correction on the cohesive force too, with L^H from the long
     kernel and the same blend; its work beside the plain gradient's goes into the thermal energy,
     so the total energy stays conserved (False; requires cohesive_every = 1)
+kgc_form : "variational" (Bonet & Lok, the default: each particle's own L_i ∇_iW_ij; pair
+    force m_j (P_i L_i + P_j L_j) ∇_iW_ij, dρ_i/dt = Σ_j m_j u_ij · L_i ∇_iW_ij; no torque where
+    fully corrected) or "mean" (G_ij = (L_i + L_j)/2 ∇_iW_ij in every pair term)
 kgc_none, kgc_full : KGC blend by the smaller eigenvalue λ of A_i: none for λ <= kgc_none, full
     for λ >= kgc_full, linear between (0.5, 0.75)
 skin : skin of the long (2H) Verlet list (0.4); speed, and results at round-off (its cohesive sums are vectorised over the slots)
@@ -134,7 +138,7 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
                          std::optional<Real> thermostat, Real damping, const std::string& scheme,
                          Real heat_regulariser, Real kgc_none, Real kgc_full, Real skin, int cohesive_every, std::optional<Real> short_skin,
                          const std::string& density, const std::string& work, Real shepard_none, Real shepard_full, Real delta, Real delta_sound_speed,
-                         bool kgc_cohesive) {
+                         bool kgc_cohesive, const std::string& kgc_form) {
                  Parameters p;
                  p.dt = dt;
                  p.kernel = kernel;
@@ -166,6 +170,7 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
                  p.delta = delta;
                  p.delta_sound_speed = delta_sound_speed;
                  p.kgc_cohesive = kgc_cohesive;
+                 p.kgc_form = kgc_form;
                  return new Integrator(drop, p);
              }),
              // Every default is Parameters' own (one table: config.py reads them from default_parameters()).
@@ -178,7 +183,7 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
              "cohesive_every"_a = defaults.cohesive_every, "short_skin"_a = py::none(), "density"_a = defaults.density, "work"_a = defaults.work,
              "shepard_none"_a = defaults.shepard_none, "shepard_full"_a = defaults.shepard_full,
              "delta"_a = defaults.delta, "delta_sound_speed"_a = defaults.delta_sound_speed,
-             "kgc_cohesive"_a = defaults.kgc_cohesive, py::keep_alive<1, 2>())
+             "kgc_cohesive"_a = defaults.kgc_cohesive, "kgc_form"_a = defaults.kgc_form, py::keep_alive<1, 2>())
         .def("run", &Integrator::run, "steps"_a, py::call_guard<py::gil_scoped_release>(), R"pbdoc(
 Advance ``steps`` steps (releases the GIL). On a numerical failure raises NumericalError naming
 the step, the particle and the quantity; the drop is left at the last good step.

@@ -43,23 +43,33 @@ void Integrator::force_pass()
         r[ForceRecord::rho] = rho[i];
     }
 #endif
+    const GradientForm form = !m_p.kgc ? GradientForm::plain
+                              : m_p.kgc_form == "variational" ? GradientForm::variational : GradientForm::mean;
+    const bool diffusion = m_p.delta > 0;
 #pragma omp parallel for schedule(static)
-    for (Index c = 0; c < chunks; ++c) {
-        if (m_p.delta > 0) {
-            if (m_p.kgc)
-                uniform_mass ? force_rows<true, true, true>(c) : force_rows<true, false, true>(c);
-            else
-                uniform_mass ? force_rows<false, true, true>(c) : force_rows<false, false, true>(c);
-        } else {
-            if (m_p.kgc)
-                uniform_mass ? force_rows<true, true, false>(c) : force_rows<true, false, false>(c);
-            else
-                uniform_mass ? force_rows<false, true, false>(c) : force_rows<false, false, false>(c);
-        }
+    for (Index c = 0; c < chunks; ++c) force_rows_dispatch(form, uniform_mass, diffusion, c);
+}
+
+void Integrator::force_rows_dispatch(GradientForm form, bool uniform_mass, bool diffusion, Index c)
+{
+    constexpr GradientForm plain = GradientForm::plain, mean = GradientForm::mean, variational = GradientForm::variational;
+    switch (form) {
+    case plain:
+        if (diffusion) uniform_mass ? force_rows<plain, true, true>(c) : force_rows<plain, false, true>(c);
+        else uniform_mass ? force_rows<plain, true, false>(c) : force_rows<plain, false, false>(c);
+        break;
+    case mean:
+        if (diffusion) uniform_mass ? force_rows<mean, true, true>(c) : force_rows<mean, false, true>(c);
+        else uniform_mass ? force_rows<mean, true, false>(c) : force_rows<mean, false, false>(c);
+        break;
+    case variational:
+        if (diffusion) uniform_mass ? force_rows<variational, true, true>(c) : force_rows<variational, false, true>(c);
+        else uniform_mass ? force_rows<variational, true, false>(c) : force_rows<variational, false, false>(c);
+        break;
     }
 }
 
-template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::force_rows(Index c)
+template <Integrator::GradientForm Form, bool UniformMass, bool Diffusion> inline void Integrator::force_rows(Index c)
 {
     const Index n = m_drop.size();
     const Real* u = m_drop.velocities().data();
@@ -110,18 +120,32 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
             const std::size_t row = base + static_cast<std::size_t>(s * kLanes);
             const Neighbours nb = neighbours(nb_j + row);
             const V gx = load(nb_gx + row), gy = load(nb_gy + row);
-            V Gx = gx, Gy = gy;
-            if constexpr (Kgc) {
+            V Gx = gx, Gy = gy; // G_ij, or L_i g in the variational form
+            if constexpr (Form == GradientForm::mean) {
                 const V l00 = mul(half, add(l0, gather_strided<4>(nb, Lp))), l10 = mul(half, add(l1, gather_strided<4>(nb, Lp + 1)));
                 const V l01 = mul(half, add(l2, gather_strided<4>(nb, Lp + 2))), l11 = mul(half, add(l3, gather_strided<4>(nb, Lp + 3)));
                 Gx = fmadd(l00, gx, mul(l01, gy));
                 Gy = fmadd(l10, gx, mul(l11, gy));
+            } else if constexpr (Form == GradientForm::variational) {
+                Gx = fmadd(l0, gx, mul(l2, gy));
+                Gy = fmadd(l1, gx, mul(l3, gy));
             }
             V rec[8];
             gather_records(nb, record, rec);
-            const V p00 = add(p0, rec[ForceRecord::P00]), p10 = add(p1, rec[ForceRecord::P10]);
-            const V p11 = add(p3, rec[ForceRecord::P11]);
-            const V PGx = fmadd(p00, Gx, mul(p10, Gy)), PGy = fmadd(p10, Gx, mul(p11, Gy));
+            V PGx, PGy;
+            if constexpr (Form == GradientForm::variational) {
+                // P_i L_i g + P_j L_j g
+                const V lj00 = gather_strided<4>(nb, Lp), lj10 = gather_strided<4>(nb, Lp + 1);
+                const V lj01 = gather_strided<4>(nb, Lp + 2), lj11 = gather_strided<4>(nb, Lp + 3);
+                const V Hx = fmadd(lj00, gx, mul(lj01, gy)), Hy = fmadd(lj10, gx, mul(lj11, gy));
+                PGx = fmadd(p0, Gx, fmadd(p2, Gy, fmadd(rec[ForceRecord::P00], Hx, mul(rec[ForceRecord::P10], Hy))));
+                PGy = fmadd(p1, Gx, fmadd(p3, Gy, fmadd(rec[ForceRecord::P10], Hx, mul(rec[ForceRecord::P11], Hy))));
+            } else {
+                const V p00 = add(p0, rec[ForceRecord::P00]), p10 = add(p1, rec[ForceRecord::P10]);
+                const V p11 = add(p3, rec[ForceRecord::P11]);
+                PGx = fmadd(p00, Gx, mul(p10, Gy));
+                PGy = fmadd(p10, Gx, mul(p11, Gy));
+            }
             const V mj = UniformMass ? splat(m[0]) : gather(nb, m);
             const V uxij = sub(vux, rec[ForceRecord::ux]), uyij = sub(vuy, rec[ForceRecord::uy]);
             vax = fmadd(mj, PGx, vax);
@@ -148,25 +172,37 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
             const std::size_t q = row + static_cast<std::size_t>(k);
             const std::int32_t j = nb_j[q];
             const Real gx = nb_gx[q], gy = nb_gy[q];
-            // G_ij = (L_i + L_j)/2 grad_i W_ij keeps the pair force antisymmetric.
+            // G_ij = (L_i + L_j)/2 grad_i W_ij keeps the pair force antisymmetric (mean form); the
+            // variational form's pair force P_i L_i g + P_j L_j g is antisymmetric as it stands.
             Real Gx = gx, Gy = gy;
-            if constexpr (Kgc) {
+            if constexpr (Form == GradientForm::mean) {
                 const Real l00 = 0.5 * (li[0][k] + Lp[4 * j]), l10 = 0.5 * (li[1][k] + Lp[4 * j + 1]);
                 const Real l01 = 0.5 * (li[2][k] + Lp[4 * j + 2]), l11 = 0.5 * (li[3][k] + Lp[4 * j + 3]);
                 corrected_gradient(l00, l10, l01, l11, gx, gy, Gx, Gy);
+            } else if constexpr (Form == GradientForm::variational) {
+                corrected_gradient(li[0][k], li[1][k], li[2][k], li[3][k], gx, gy, Gx, Gy);
             }
             // S/rho^2 is symmetric bit for bit (tau = eta (J + J^T) + iso I), so P_01 = P_10: one
             // gather fewer per slot.
-            const Real p00 = pi[0][k] + Pp[4 * j], p10 = pi[1][k] + Pp[4 * j + 1];
-            const Real p01 = p10, p11 = pi[3][k] + Pp[4 * j + 3];
             Real PGx, PGy;
-            stress_times(p00, p10, p01, p11, Gx, Gy, PGx, PGy);
+            if constexpr (Form == GradientForm::variational) {
+                Real Hx, Hy, PiGx, PiGy;
+                corrected_gradient(Lp[4 * j], Lp[4 * j + 1], Lp[4 * j + 2], Lp[4 * j + 3], gx, gy, Hx, Hy);
+                stress_times(Pp[4 * j], Pp[4 * j + 1], Pp[4 * j + 1], Pp[4 * j + 3], Hx, Hy, PGx, PGy);
+                stress_times(pi[0][k], pi[1][k], pi[2][k], pi[3][k], Gx, Gy, PiGx, PiGy);
+                PGx += PiGx;
+                PGy += PiGy;
+            } else {
+                const Real p00 = pi[0][k] + Pp[4 * j], p10 = pi[1][k] + Pp[4 * j + 1];
+                const Real p01 = p10, p11 = pi[3][k] + Pp[4 * j + 3];
+                stress_times(p00, p10, p01, p11, Gx, Gy, PGx, PGy);
+            }
             const Real mj = UniformMass ? m[0] : m[j];
             const Real uxij = uix[k] - u[2 * j], uyij = uiy[k] - u[2 * j + 1];
-            // du_i/dt = sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) . G_ij
+            // du_i/dt = sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) . G_ij  (variational: P_i L_i g + P_j L_j g)
             ax[k] = mul_add(mj, PGx, ax[k]);
             ay[k] = mul_add(mj, PGy, ay[k]);
-            // drho_i/dt = sum_j m_j u_ij . G_ij
+            // drho_i/dt = sum_j m_j u_ij . G_ij  (variational: L_i g)
             drho[k] = mul_add(mj, mul_add(uxij, Gx, uyij * Gy), drho[k]);
             // deps_i/dt (work), own: -sum_j m_j S_i/rho_i^2 : (u_ij (x) G_ij) (= p_i/rho_i^2 drho_i/dt
             // plus the viscous dissipation); symmetric: -1/2 sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) : (u_ij (x) G_ij).
@@ -192,15 +228,5 @@ template <bool Kgc, bool UniformMass, bool Diffusion> inline void Integrator::fo
         m_d.density_rate[i] = drho[k];
     }
 }
-
-template void Integrator::force_rows<true, true, false>(Index);
-template void Integrator::force_rows<true, false, false>(Index);
-template void Integrator::force_rows<false, true, false>(Index);
-template void Integrator::force_rows<false, false, false>(Index);
-template void Integrator::force_rows<true, true, true>(Index);
-template void Integrator::force_rows<true, false, true>(Index);
-template void Integrator::force_rows<false, true, true>(Index);
-template void Integrator::force_rows<false, false, true>(Index);
-
 
 } // namespace vdwdrop

@@ -225,8 +225,11 @@ private:
     //! SIMD lanes of kLanes rows, each row in its own order.
     void cohesive_density_lanes(Real* rhoH) const;
     template <KernelType K, bool UniformMass> void cohesive_density_rows(Index c, Real* rhoH) const;
+    //! How the force pass applies L to grad_i W_ij: not at all, (L_i + L_j)/2, or each particle's own.
+    enum class GradientForm { plain, mean, variational };
     //! The force-pass sums of the rows of short-list chunk c.
-    template <bool Kgc, bool UniformMass, bool Diffusion> void force_rows(Index c);
+    template <GradientForm Form, bool UniformMass, bool Diffusion> void force_rows(Index c);
+    void force_rows_dispatch(GradientForm form, bool uniform_mass, bool diffusion, Index c);
     void step_leapfrog();
     void step_predictor_corrector();
     void apply_controls();

@@ -51,18 +51,26 @@ template <class F> void Integrator::for_each_pair_force(F&& f)
             const Index j = m_short_j[ps];
             while (js[q] != j) ++q;
             Real Gx = m_short_gx[ps], Gy = m_short_gy[ps];
-            if (m_p.kgc) {
-                const Mat2& Li = m_L[is];
-                const Mat2& Lj = m_L[static_cast<std::size_t>(j)];
-                const Real gx = Gx, gy = Gy;
-                corrected_gradient(0.5 * (Li(0, 0) + Lj(0, 0)), 0.5 * (Li(1, 0) + Lj(1, 0)), 0.5 * (Li(0, 1) + Lj(0, 1)),
-                                   0.5 * (Li(1, 1) + Lj(1, 1)), gx, gy, Gx, Gy);
-            }
-            // The force pass's momentum term, m_i times its m_j (P_i + P_j) . G_ij.
             const Mat2& Pi = m_stress_rho2[is];
             const Mat2& Pj = m_stress_rho2[static_cast<std::size_t>(j)];
             Real PGx, PGy;
-            stress_times(Pi(0, 0) + Pj(0, 0), Pi(1, 0) + Pj(1, 0), Pi(0, 1) + Pj(0, 1), Pi(1, 1) + Pj(1, 1), Gx, Gy, PGx, PGy);
+            if (m_p.kgc && m_p.kgc_form == "variational") {
+                // The force pass's momentum term, m_i times its m_j (P_i L_i + P_j L_j) grad_i W_ij.
+                const Vec2 g(Gx, Gy);
+                const Vec2 PG = Pi * (m_L[is] * g) + Pj * (m_L[static_cast<std::size_t>(j)] * g);
+                PGx = PG.x();
+                PGy = PG.y();
+            } else {
+                if (m_p.kgc) {
+                    const Mat2& Li = m_L[is];
+                    const Mat2& Lj = m_L[static_cast<std::size_t>(j)];
+                    const Real gx = Gx, gy = Gy;
+                    corrected_gradient(0.5 * (Li(0, 0) + Lj(0, 0)), 0.5 * (Li(1, 0) + Lj(1, 0)), 0.5 * (Li(0, 1) + Lj(0, 1)),
+                                       0.5 * (Li(1, 1) + Lj(1, 1)), gx, gy, Gx, Gy);
+                }
+                // The force pass's momentum term, m_i times its m_j (P_i + P_j) . G_ij.
+                stress_times(Pi(0, 0) + Pj(0, 0), Pi(1, 0) + Pj(1, 0), Pi(0, 1) + Pj(0, 1), Pi(1, 1) + Pj(1, 1), Gx, Gy, PGx, PGy);
+            }
             fx[q] += m[i] * (m[j] * PGx);
             fy[q] += m[i] * (m[j] * PGy);
         }

@@ -53,6 +53,8 @@ void Parameters::validate() const
     if (density != "continuity" && density != "summation" && density != "normalised_summation")
         throw std::invalid_argument("parameter 'density' = '" + density
                                     + "' is not allowed; it must be 'continuity', 'summation' or 'normalised_summation'");
+    if (kgc_form != "mean" && kgc_form != "variational")
+        throw std::invalid_argument("parameter 'kgc_form' = '" + kgc_form + "' is not allowed; it must be 'mean' or 'variational'");
     if (work != "own" && work != "symmetric")
         throw std::invalid_argument("parameter 'work' = '" + work + "' is not allowed; it must be 'own' or 'symmetric'");
     if (shepard_every < 0) reject("shepard_every", shepard_every, "an integer >= 0 (0 = off)");

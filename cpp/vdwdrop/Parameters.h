@@ -31,6 +31,12 @@ struct Parameters {
     //! L_i = A_i^-1 for lambda >= kgc_full, I for lambda <= kgc_none, linear in between.
     Real kgc_none = 0.5;
     Real kgc_full = 0.75;
+    //! How the corrected gradient enters each pair's terms (g = grad_i W_ij, P = S/rho^2):
+    //! "variational" (Bonet & Lok 1999): each particle's own L_i g, du_i/dt = sum_j m_j (P_i L_i
+    //! + P_j L_j) g, drho_i/dt = sum_j m_j u_ij . L_i g, whose torque vanishes for a fully
+    //! corrected particle at uniform density; "mean": G_ij = (L_i + L_j)/2 g in every term, whose
+    //! torque does not, so a condensing drop spins up (docs/validation.md).
+    std::string kgc_form = "variational";
     //! Kernel gradient correction on the cohesive force too: 2 a sum_j m_j (L^H_i + L^H_j)/2
     //! grad_i W^H_ij with L^H_i from the long kernel (same blend), its work beside the plain
     //! gradient's put into the thermal energy so that the total energy stays conserved.
