@@ -3,7 +3,7 @@
 (normalised summation, unless the variant sets `density`): kinetic energy, interior density,
 roundness over time (KGC in both its forms).
 
-    .venv/bin/python scripts/equilibration_study.py            # both variants, one after the other
+    .venv/bin/python scripts/equilibration_study.py            # the three variants, one after the other
     .venv/bin/python scripts/equilibration_study.py '{"kgc": true}' 0.1
 """
 

@@ -41,7 +41,7 @@ def test_linear_momentum_conserved_with_every_term(drop_factory):
 
 @pytest.mark.parametrize("kw", [{}, {"kgc": True}])
 def test_total_energy_drift_within_ten_times_the_measured(drop_factory, kw):
-    # Measured: relative drift 6.3e-7 (defaults) and 5.1e-7 (KGC) after 2000 steps (dt = 0.005,
+    # Measured: relative drift 6.3e-7 (defaults) and 5.4e-7 (KGC) after 2000 steps (dt = 0.005,
     # every term on; scripts/energy_drift_study.py, docs/validation.md).
     d = drop_factory(30)
     integ = vdwdrop.Integrator(d, **kw)
