@@ -60,16 +60,22 @@ def reference(d, p, kernel, cohesive_kernel):
     iso = (p["zeta"] - p["eta"]) * np.trace(J, axis1=1, axis2=2) - pr
     S = S + iso[:, None, None] * np.eye(2)
     P = S / (rho**2)[:, None, None]
-    # G_ij = (L_i + L_j)/2 grad_i W_ij
-    Lm = 0.5 * (L[:, None] + L[None, :])
-    G = np.einsum("ijab,ijb->ija", Lm, g)
-    PG = np.einsum("ijab,ijb->ija", P[:, None] + P[None, :], G)
+    if p["kgc"] and p["kgc_form"] == "variational":
+        # G_ij = L_i grad_i W_ij; momentum pair term P_i L_i g + P_j L_j g
+        G = np.einsum("iab,ijb->ija", L, g)
+        Gj = np.einsum("jab,ijb->ija", L, g)
+        PG = np.einsum("iab,ijb->ija", P, G) + np.einsum("jab,ijb->ija", P, Gj)
+    else:
+        # G_ij = (L_i + L_j)/2 grad_i W_ij
+        Lm = 0.5 * (L[:, None] + L[None, :])
+        G = np.einsum("ijab,ijb->ija", Lm, g)
+        PG = np.einsum("ijab,ijb->ija", P[:, None] + P[None, :], G)
     acc = np.einsum("j,ija->ia", m, PG)
     uij = -uji
     drho = np.einsum("j,ija,ija->i", m, uij, G)
     if p["work"] == "own":  # -sum_j m_j S_i/rho_i^2 : (u_ij (x) G_ij)
         work = -np.einsum("j,ija,ija->i", m, uij, np.einsum("iab,ijb->ija", P, G))
-    else:  # -1/2 sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) : (u_ij (x) G_ij)
+    else:  # -1/2 sum_j m_j u_ij . (the momentum pair term)
         work = -0.5 * np.einsum("j,ija,ija->i", m, uij, PG)
     reg = p["heat_regulariser"] * p["h"] ** 2
     # delta-SPH: drho_i/dt += delta h c0 sum_j 2 (rho_j - rho_i) (x_ji . grad_i W_ij) V_j / (r^2 + eps h^2)
@@ -89,8 +95,10 @@ def reference(d, p, kernel, cohesive_kernel):
     "nx, ny, kw, uniform_mass",
     [
         (13, 11, {"kgc": True}, True),  # 143 particles: the last lane chunk is partial
+        (13, 11, {"kgc": True, "kgc_form": "mean"}, True),
         (9, 7, {}, False),
         (10, 10, {"kernel": "cubic", "kgc": True, "work": "symmetric"}, False),
+        (10, 10, {"kernel": "cubic", "kgc": True, "kgc_form": "mean", "work": "symmetric"}, False),
         (8, 9, {"kernel": "wendland_c2", "eta": 0.1, "zeta": 0.3, "kgc": True, "delta": 0.1}, True),
         (9, 8, {"density": "summation", "kgc": True}, False),
         (8, 8, {"density": "normalised_summation"}, True),
