@@ -132,3 +132,22 @@ def test_kgc_cohesive_refuses_multiple_time_stepping_at_load(key):
     # an Integrator is built for the run (or later, for the equilibration of a sweep's run).
     with pytest.raises(config.ConfigError, match=key):
         config.load_config(None, ["model.kgc_cohesive=true", f"{key}=2"])
+
+
+def test_kgc_form_shapes_the_equilibrium_key_only_when_the_drop_condenses_with_kgc():
+    from vdwdrop.experiment import equilibrium_key
+
+    base = config.load_config(None, [])
+    assert equilibrium_key(config.load_config(None, ["model.kgc_form=\"mean\""])) == equilibrium_key(base)
+    held = config.load_config(None, ["equilibrate.kgc=true"])
+    held_mean = config.load_config(None, ["equilibrate.kgc=true", "model.kgc_form=\"mean\""])
+    assert equilibrium_key(held) != equilibrium_key(held_mean)
+
+
+def test_a_checkpoint_from_before_kgc_form_resumes_in_the_mean_form():
+    from vdwdrop.runner import checkpoint_config
+
+    old = {"model": {"kgc": True}}
+    assert config.validate_config(checkpoint_config(old))["model"]["kgc_form"] == "mean"
+    assert config.validate_config(checkpoint_config({"model": {"kgc": False}}))["model"]["kgc_form"] == "variational"
+    assert checkpoint_config({"model": {"kgc": True, "kgc_form": "variational"}})["model"]["kgc_form"] == "variational"

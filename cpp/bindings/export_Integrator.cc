@@ -124,7 +124,8 @@ kgc_cohesive : kernel gradient correction on the cohesive force too, with L^H fr
     so the total energy stays conserved (False; requires cohesive_every = 1)
 kgc_form : "variational" (Bonet & Lok, the default: each particle's own L_i ∇_iW_ij; pair
     force m_j (P_i L_i + P_j L_j) ∇_iW_ij, dρ_i/dt = Σ_j m_j u_ij · L_i ∇_iW_ij; no torque where
-    fully corrected) or "mean" (G_ij = (L_i + L_j)/2 ∇_iW_ij in every pair term)
+    fully corrected) or "mean" (G_ij = (L_i + L_j)/2 ∇_iW_ij in every pair term); kgc_cohesive's
+    term is of the mean form with either
 kgc_none, kgc_full : KGC blend by the smaller eigenvalue λ of A_i: none for λ <= kgc_none, full
     for λ >= kgc_full, linear between (0.5, 0.75)
 skin : skin of the long (2H) Verlet list (0.4); speed, and results at round-off (its cohesive sums are vectorised over the slots)

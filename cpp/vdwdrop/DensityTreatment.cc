@@ -87,7 +87,7 @@ void Integrator::finish_density_row(Index i, const Mat2& A, const Mat2& B)
     const Real bulk = m_p.zeta - eta; // zeta - (2/d) eta with d = 2
     const Mat2 L = m_p.kgc ? correction_from(A, m_p.kgc_none, m_p.kgc_full) : Mat2::Identity();
     // Corrected velocity gradient (grad u)_i = B_i L_i^T (drho/dt comes in the force pass,
-    // with the symmetric G_ij of the momentum equation).
+    // with the gradient particle i's stress meets in the momentum equation).
     const Mat2 J = B * L.transpose();
     // tau = eta (J + J^T) + (zeta - eta) tr(J) I;  S = -p I + tau;  P = S / rho^2,
     // with the repulsive pressure p = rho k T / (1 - b rho) (physics.md section 3).

@@ -138,8 +138,10 @@ template <Integrator::GradientForm Form, bool UniformMass, bool Diffusion> inlin
                 const V lj00 = gather_strided<4>(nb, Lp), lj10 = gather_strided<4>(nb, Lp + 1);
                 const V lj01 = gather_strided<4>(nb, Lp + 2), lj11 = gather_strided<4>(nb, Lp + 3);
                 const V Hx = fmadd(lj00, gx, mul(lj01, gy)), Hy = fmadd(lj10, gx, mul(lj11, gy));
-                PGx = fmadd(p0, Gx, fmadd(p2, Gy, fmadd(rec[ForceRecord::P00], Hx, mul(rec[ForceRecord::P10], Hy))));
-                PGy = fmadd(p1, Gx, fmadd(p3, Gy, fmadd(rec[ForceRecord::P10], Hx, mul(rec[ForceRecord::P11], Hy))));
+                // P_i L_i g + P_j L_j g, each product as the row loop's stress_times, so that the
+                // pair force is antisymmetric bit for bit
+                PGx = add(fmadd(rec[ForceRecord::P00], Hx, mul(rec[ForceRecord::P10], Hy)), fmadd(p0, Gx, mul(p2, Gy)));
+                PGy = add(fmadd(rec[ForceRecord::P10], Hx, mul(rec[ForceRecord::P11], Hy)), fmadd(p1, Gx, mul(p3, Gy)));
             } else {
                 const V p00 = add(p0, rec[ForceRecord::P00]), p10 = add(p1, rec[ForceRecord::P10]);
                 const V p11 = add(p3, rec[ForceRecord::P11]);
@@ -205,7 +207,7 @@ template <Integrator::GradientForm Form, bool UniformMass, bool Diffusion> inlin
             // drho_i/dt = sum_j m_j u_ij . G_ij  (variational: L_i g)
             drho[k] = mul_add(mj, mul_add(uxij, Gx, uyij * Gy), drho[k]);
             // deps_i/dt (work), own: -sum_j m_j S_i/rho_i^2 : (u_ij (x) G_ij) (= p_i/rho_i^2 drho_i/dt
-            // plus the viscous dissipation); symmetric: -1/2 sum_j m_j (S_i/rho_i^2 + S_j/rho_j^2) : (u_ij (x) G_ij).
+            // plus the viscous dissipation); symmetric: -1/2 sum_j m_j u_ij . (the momentum pair term).
             // Both conserve the total energy exactly with the momentum equation's pair force.
             Real PiGx, PiGy;
             stress_times(pi[0][k], pi[1][k], pi[2][k], pi[3][k], Gx, Gy, PiGx, PiGy);

@@ -75,8 +75,9 @@ struct PhaseTimes {
     4b. with kgc_cohesive, the cohesive acceleration here instead of in 2., from the final
        densities: L^H_i, then 2 a sum_j m_j (L^H_i + L^H_j)/2 grad_i W^H_ij and its thermal-energy
        term (CohesiveCorrection.cc, scalar loops in slot order);
-    5. force pass: short-range momentum, continuity, work and heat terms with
-       G_ij = (L_i + L_j)/2 grad_i W_ij.
+    5. force pass: short-range momentum, continuity, work and heat terms with G_ij = grad_i W_ij,
+       or with KGC L_i grad_i W_ij (variational; pair force P_i L_i + P_j L_j) or
+       (L_i + L_j)/2 grad_i W_ij (mean).
     With cohesive_every = k > 1 (multiple time stepping, leapfrog only), step 2 sums the cohesive
     force only at steps that are multiples of k and at the first evaluation of a trajectory; in
     between it is extrapolated linearly in the step number from the last two such samples,
@@ -119,7 +120,8 @@ public:
     VectorX pressure() const;
 
     //! Pair virial of each particle, W_i = 1/2 sum_j x_ij (x) F_ij, with F_ij the force on i from j
-    //! (short-range stress term m_i m_j (S_i/rho_i^2 + S_j/rho_j^2) G_ij plus cohesive term
+    //! (short-range stress term m_i m_j (S_i/rho_i^2 + S_j/rho_j^2) G_ij, with variational KGC
+    //! m_i m_j (S_i/rho_i^2 L_i + S_j/rho_j^2 L_j) grad_i W_ij, plus cohesive term
     //! 2 a m_i m_j grad_i W^H_ij, or with kgc_cohesive 2 a m_i m_j (L^H_i + L^H_j)/2 grad_i W^H_ij).
     //! The potential part of the virial stress: for a region of area A,
     //! P = (1/A) sum_i (m_i u_i (x) u_i + W_i); sum_i W_i = sum_i x_i (x) F_i. Evaluated at the

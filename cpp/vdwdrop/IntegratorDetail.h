@@ -74,17 +74,18 @@ inline Mat2 correction_from(const Mat2& A, Real kgc_none, Real kgc_full)
 }
 
 //! The fluid's pair terms (physics.md section 3), shared by the force pass and the pair virial so
-//! that both evaluate one expression. G = G_ij = (L_i + L_j)/2 grad_i W_ij; P = S/rho^2 summed over
-//! the pair for the momentum term, particle i's own for the "own" work term.
+//! that both evaluate one expression. G = G_ij (grad_i W_ij, or KGC's L_i g or (L_i + L_j)/2 g);
+//! P = S/rho^2 summed over the pair for the momentum term, particle i's own for the "own" work term.
 
-//! G_ij = (L_i + L_j)/2 g with Lbar = (L_i + L_j)/2 given by its entries (column-major).
+//! G = L g with L given by its entries (column-major): L_i, L_j or (L_i + L_j)/2.
 inline void corrected_gradient(Real l00, Real l10, Real l01, Real l11, Real gx, Real gy, Real& Gx, Real& Gy) noexcept
 {
     Gx = mul_add(l00, gx, l01 * gy);
     Gy = mul_add(l10, gx, l11 * gy);
 }
 
-//! P . G for a 2 x 2 P: the momentum pair term (P_i + P_j) . G_ij, and the work term's P_i . G_ij.
+//! P . G for a 2 x 2 P: the momentum pair term (P_i + P_j) . G_ij (variational: P_i L_i g and
+//! P_j L_j g), and the work term's P_i . G_ij.
 inline void stress_times(Real p00, Real p10, Real p01, Real p11, Real Gx, Real Gy, Real& x, Real& y) noexcept
 {
     x = mul_add(p00, Gx, p01 * Gy);

@@ -20,6 +20,7 @@ template <class F> void Integrator::for_each_pair_force(F&& f)
     const VectorX& m = m_drop.mass();
     const Index n = m_drop.size();
     const Real gl = 2 * m_p.alpha;
+    const bool variational = m_p.kgc && m_p.kgc_form == "variational";
     std::vector<Real> fx, fy;
     std::vector<std::int32_t> js;
     for (Index i = 0; i < n; ++i) {
@@ -54,7 +55,7 @@ template <class F> void Integrator::for_each_pair_force(F&& f)
             const Mat2& Pi = m_stress_rho2[is];
             const Mat2& Pj = m_stress_rho2[static_cast<std::size_t>(j)];
             Real PGx, PGy;
-            if (m_p.kgc && m_p.kgc_form == "variational") {
+            if (variational) {
                 // The force pass's momentum term, m_i times its m_j (P_i L_i + P_j L_j) grad_i W_ij.
                 const Vec2 g(Gx, Gy);
                 const Vec2 PG = Pi * (m_L[is] * g) + Pj * (m_L[static_cast<std::size_t>(j)] * g);

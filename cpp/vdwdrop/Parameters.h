@@ -35,7 +35,8 @@ struct Parameters {
     //! "variational" (Bonet & Lok 1999): each particle's own L_i g, du_i/dt = sum_j m_j (P_i L_i
     //! + P_j L_j) g, drho_i/dt = sum_j m_j u_ij . L_i g, whose torque vanishes for a fully
     //! corrected particle at uniform density; "mean": G_ij = (L_i + L_j)/2 g in every term, whose
-    //! torque does not, so a condensing drop spins up (docs/validation.md).
+    //! torque does not, so a condensing drop spins up (docs/validation.md). kgc_cohesive's
+    //! cohesive term is always of the mean form.
     std::string kgc_form = "variational";
     //! Kernel gradient correction on the cohesive force too: 2 a sum_j m_j (L^H_i + L^H_j)/2
     //! grad_i W^H_ij with L^H_i from the long kernel (same blend), its work beside the plain

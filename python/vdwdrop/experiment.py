@@ -80,7 +80,7 @@ def equilibrium_key(cfg) -> str:
     if model.get("kgc_cohesive") is False:
         del model["kgc_cohesive"]  # likewise
     if not eq["kgc"]:
-        del model["kgc_form"]  # no part in a drop condensed without KGC: such keys stay as they were
+        model.pop("kgc_form", None)  # no part in a drop condensed without KGC: such keys stay as they were
     blob = json.dumps({"model": model, "drop": cfg["drop"], "equilibrate": eq, "version": __version__},
                       sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()[:20]

@@ -80,7 +80,8 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
     if run is not None:
         ex = run.config.get("experiment", {})
         m = run.config.get("model", {})
-        kgc = f"{m.get('kgc')}{' kgc_cohesive=True' if m.get('kgc_cohesive') else ''}"
+        kgc = f"{m.get('kgc')}{' (' + m['kgc_form'] + ')' if m.get('kgc') and 'kgc_form' in m else ''}" \
+              f"{' kgc_cohesive=True' if m.get('kgc_cohesive') else ''}"
         lines.append(f"case: kernel={m.get('kernel')} kgc={kgc} lambda0={ex.get('aspect_ratio')} eta={m.get('eta')} "
                      f"N={run.equilibrium['positions'].shape[0] if run.equilibrium else '?'} t_end={ex.get('t_end')}")
     lines += [
@@ -126,6 +127,15 @@ def load_initial_drop(path):
     return drop, info
 
 
+def checkpoint_config(config: dict) -> dict:
+    """A checkpoint's configuration as it ran: one written before model.kgc_form existed ran KGC in
+    the mean form, so a resumed run keeps it (and its bits)."""
+    model = config.get("model", {})
+    if model.get("kgc") and "kgc_form" not in model:
+        config = dict(config, model=dict(model, kgc_form="mean"))
+    return config
+
+
 def run_experiment(cfg, outdir, *, progress=True, log=print, stop=None, resume=False, initial=None) -> dict:
     """Run the experiment of ``cfg`` into ``outdir``: <name>.h5, .xdmf, PNG plots and summary.txt.
 
@@ -144,7 +154,7 @@ def run_experiment(cfg, outdir, *, progress=True, log=print, stop=None, resume=F
     if resume:
         ck = load_checkpoint(ck_path)
         threads = cfg["output"]["threads"] if cfg else 0
-        cfg = validate_config(ck["config"])
+        cfg = validate_config(checkpoint_config(ck["config"]))
         if threads:
             cfg["output"]["threads"] = threads
     cfg = validate_config(cfg)

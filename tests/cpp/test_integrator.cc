@@ -114,7 +114,7 @@ double relative_torque(Integrator& integ, const Drop& d)
 TEST_CASE(variational_kgc_exerts_no_torque_where_fully_corrected)
 {
     // With every particle fully corrected (L_i A_i = I) and a uniform density, the variational
-    // form's torque sum_i P_i L_i sum_j m_j grad_i W_ij (x) x_ij = sum_i P_i rho I vanishes, for the
+    // form's torque, from sum_i P_i L_i sum_j m_j grad_i W_ij (x) x_ij = -rho sum_i P_i, vanishes for the
     // viscous stress too; the mean form's (L_i + L_j)/2 does not cancel so.
     Parameters p;
     p.kgc = true;
