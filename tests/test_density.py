@@ -91,3 +91,35 @@ def test_kgc_on_a_sheared_small_drop_keeps_positive_temperatures_and_energy():
     free.run(4000)
     assert d.temperature.min() > 0.15
     assert abs(free.energy()["total"] / e0 - 1) < 1e-5
+
+
+def _continuity_offset_change(dt, **kw):
+    """Largest change of rho_i - sum_j m_j W_ij over t = 2 of a jittered 16 x 16 lattice sheared to
+    lambda0 = 1.5 and collapsing freely with the continuity density."""
+    d = vdwdrop.Drop.lattice(16, 16)
+    rng = np.random.default_rng(3)
+    d.positions = d.positions + rng.uniform(-0.05, 0.05, size=(256, 2))
+    vdwdrop.Integrator(d, dt=dt, **kw)  # fills the unset density (normalised sum)
+    d.deform(1.5)
+    kernel = vdwdrop.Kernel("hyperbolic", 1.35)
+
+    def offset():
+        x = np.asarray(d.positions)
+        r = np.sqrt(((x[:, None, :] - x[None, :, :]) ** 2).sum(-1))
+        return np.asarray(d.density) - kernel.w(r.ravel()).reshape(r.shape) @ np.asarray(d.mass)
+
+    before = offset()
+    integ = vdwdrop.Integrator(d, dt=dt, **kw)
+    integ.run(int(round(2.0 / dt)))
+    assert integ.energy()["kinetic"] > 1.0  # the lattice really moves
+    return np.abs(offset() - before).max()
+
+
+def test_plain_continuity_density_keeps_its_offset_from_the_summed_density():
+    # sum_j m_j u_ij . grad_i W_ij is the exact time derivative of sum_j m_j W_ij, so the continuity
+    # density differs from the plain sum by what it started with, up to the time step's error
+    # (measured 6.6e-6 and 1.6e-6 at dt = 0.005 and 0.0025). KGC's corrected rate is not such a
+    # derivative: its density drifts from the arrangement by 4.6e-2 at either dt (docs/validation.md).
+    coarse, fine = _continuity_offset_change(0.005), _continuity_offset_change(0.0025)
+    assert coarse < 6.6e-5 and coarse / fine > 3.0
+    assert _continuity_offset_change(0.0025, kgc=True) > 1e-3
