@@ -132,16 +132,17 @@ template <Integrator::GradientForm Form, bool UniformMass, bool Diffusion> inlin
             }
             V rec[8];
             gather_records(nb, record, rec);
+            // P_i . G: the own work term's, and the variational pair force's first half
+            const V PiGx = fmadd(p0, Gx, mul(p2, Gy)), PiGy = fmadd(p1, Gx, mul(p3, Gy));
             V PGx, PGy;
             if constexpr (Form == GradientForm::variational) {
-                // P_i L_i g + P_j L_j g
+                // P_j L_j g + P_i L_i g, each product as the row loop's stress_times, so that the
+                // pair force is antisymmetric bit for bit
                 const V lj00 = gather_strided<4>(nb, Lp), lj10 = gather_strided<4>(nb, Lp + 1);
                 const V lj01 = gather_strided<4>(nb, Lp + 2), lj11 = gather_strided<4>(nb, Lp + 3);
                 const V Hx = fmadd(lj00, gx, mul(lj01, gy)), Hy = fmadd(lj10, gx, mul(lj11, gy));
-                // P_i L_i g + P_j L_j g, each product as the row loop's stress_times, so that the
-                // pair force is antisymmetric bit for bit
-                PGx = add(fmadd(rec[ForceRecord::P00], Hx, mul(rec[ForceRecord::P10], Hy)), fmadd(p0, Gx, mul(p2, Gy)));
-                PGy = add(fmadd(rec[ForceRecord::P10], Hx, mul(rec[ForceRecord::P11], Hy)), fmadd(p1, Gx, mul(p3, Gy)));
+                PGx = add(fmadd(rec[ForceRecord::P00], Hx, mul(rec[ForceRecord::P10], Hy)), PiGx);
+                PGy = add(fmadd(rec[ForceRecord::P10], Hx, mul(rec[ForceRecord::P11], Hy)), PiGy);
             } else {
                 const V p00 = add(p0, rec[ForceRecord::P00]), p10 = add(p1, rec[ForceRecord::P10]);
                 const V p11 = add(p3, rec[ForceRecord::P11]);
@@ -153,7 +154,7 @@ template <Integrator::GradientForm Form, bool UniformMass, bool Diffusion> inlin
             vax = fmadd(mj, PGx, vax);
             vay = fmadd(mj, PGy, vay);
             vdrho = fmadd(mj, fmadd(uxij, Gx, mul(uyij, Gy)), vdrho);
-            const V work = own_work ? fmadd(negate(mj), fmadd(uxij, fmadd(p0, Gx, mul(p2, Gy)), mul(uyij, fmadd(p1, Gx, mul(p3, Gy)))), vde)
+            const V work = own_work ? fmadd(negate(mj), fmadd(uxij, PiGx, mul(uyij, PiGy)), vde)
                                     : fmadd(negate(mul(half, mj)), fmadd(uxij, PGx, mul(uyij, PGy)), vde);
             // heat_flux(kappa2, mj, heat, Ti, Tj, 1/rho_i, 1/rho_j), its last product fused with the sum.
             const V heat = load(nb_heat + row), inv_rhoj = rec[ForceRecord::inv_rho];
@@ -186,12 +187,14 @@ template <Integrator::GradientForm Form, bool UniformMass, bool Diffusion> inlin
             }
             // S/rho^2 is symmetric bit for bit (tau = eta (J + J^T) + iso I), so P_01 = P_10: one
             // gather fewer per slot.
+            // P_i . G: the own work term's, and the variational pair force's first half
+            Real PiGx, PiGy;
+            stress_times(pi[0][k], pi[1][k], pi[2][k], pi[3][k], Gx, Gy, PiGx, PiGy);
             Real PGx, PGy;
             if constexpr (Form == GradientForm::variational) {
-                Real Hx, Hy, PiGx, PiGy;
+                Real Hx, Hy;
                 corrected_gradient(Lp[4 * j], Lp[4 * j + 1], Lp[4 * j + 2], Lp[4 * j + 3], gx, gy, Hx, Hy);
                 stress_times(Pp[4 * j], Pp[4 * j + 1], Pp[4 * j + 1], Pp[4 * j + 3], Hx, Hy, PGx, PGy);
-                stress_times(pi[0][k], pi[1][k], pi[2][k], pi[3][k], Gx, Gy, PiGx, PiGy);
                 PGx += PiGx;
                 PGy += PiGy;
             } else {
@@ -209,8 +212,6 @@ template <Integrator::GradientForm Form, bool UniformMass, bool Diffusion> inlin
             // deps_i/dt (work), own: -sum_j m_j S_i/rho_i^2 : (u_ij (x) G_ij) (= p_i/rho_i^2 drho_i/dt
             // plus the viscous dissipation); symmetric: -1/2 sum_j m_j u_ij . (the momentum pair term).
             // Both conserve the total energy exactly with the momentum equation's pair force.
-            Real PiGx, PiGy;
-            stress_times(pi[0][k], pi[1][k], pi[2][k], pi[3][k], Gx, Gy, PiGx, PiGy);
             const Real work = own_work ? mul_add(-mj, mul_add(uxij, PiGx, uyij * PiGy), de[k])
                                        : mul_add(-(0.5 * mj), mul_add(uxij, PGx, uyij * PGy), de[k]);
             // deps_i/dt (heat) = kappa sum_j 2 m_j (x_j - x_i).grad_i W_ij (T_j - T_i)

@@ -56,11 +56,17 @@ template <class F> void Integrator::for_each_pair_force(F&& f)
             const Mat2& Pj = m_stress_rho2[static_cast<std::size_t>(j)];
             Real PGx, PGy;
             if (variational) {
-                // The force pass's momentum term, m_i times its m_j (P_i L_i + P_j L_j) grad_i W_ij.
-                const Vec2 g(Gx, Gy);
-                const Vec2 PG = Pi * (m_L[is] * g) + Pj * (m_L[static_cast<std::size_t>(j)] * g);
-                PGx = PG.x();
-                PGy = PG.y();
+                // The force pass's momentum term, m_i times its m_j (P_j L_j + P_i L_i) grad_i W_ij,
+                // in the force pass's arithmetic.
+                const Mat2& Li = m_L[is];
+                const Mat2& Lj = m_L[static_cast<std::size_t>(j)];
+                Real Lx, Ly, Hx, Hy, PiGx, PiGy;
+                corrected_gradient(Li(0, 0), Li(1, 0), Li(0, 1), Li(1, 1), Gx, Gy, Lx, Ly);
+                corrected_gradient(Lj(0, 0), Lj(1, 0), Lj(0, 1), Lj(1, 1), Gx, Gy, Hx, Hy);
+                stress_times(Pi(0, 0), Pi(1, 0), Pi(0, 1), Pi(1, 1), Lx, Ly, PiGx, PiGy);
+                stress_times(Pj(0, 0), Pj(1, 0), Pj(0, 1), Pj(1, 1), Hx, Hy, PGx, PGy);
+                PGx += PiGx;
+                PGy += PiGy;
             } else {
                 if (m_p.kgc) {
                     const Mat2& Li = m_L[is];
