@@ -152,3 +152,12 @@ def test_readme_python_example_runs_as_written(tmp_path, monkeypatch):
     monkeypatch.setenv("VDWDROP_CACHE", str(tmp_path / "cache"))
     exec(compile(blocks[0], "README.md", "exec"), {})
     assert (tmp_path / "lambda.png").exists()
+
+
+def test_summary_says_when_linear_theory_does_not_apply():
+    from vdwdrop.runner import LINEAR_AMPLITUDE, summary_text
+
+    small = summary_text({"period": 180.0, "amplitude": 0.19})
+    large = summary_text({"period": 222.0, "amplitude": 1.47})
+    assert "note:" not in small
+    assert "note: linear theory" in large and "1.47" in large and str(LINEAR_AMPLITUDE) in large

@@ -71,6 +71,10 @@ def analyze_run(h5_path, write=True) -> dict:
     return res
 
 
+# Amplitude of ln(lambda) above which the summary says that linear theory does not apply.
+LINEAR_AMPLITUDE = 0.25
+
+
 def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
     def f(name, fmt="{:.4g}"):
         v = res.get(name, math.nan)
@@ -96,6 +100,11 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
         f"exact viscous normal mode (Laplace sigma): period {f('mode_period', '{:.2f}')}, damping {f('mode_damping', '{:.5f}')}",
         f"energy drift: {f('energy_drift', '{:.2e}')} (relative, over the free run)",
     ]
+    amplitude = res.get("amplitude", math.nan)
+    if isinstance(amplitude, (int, float)) and np.isfinite(amplitude) and abs(amplitude) > LINEAR_AMPLITUDE:
+        lines.append(f"note: linear theory and the frequency's sigma are for small oscillations; this one's amplitude "
+                     f"of ln lambda is {abs(amplitude):.2f}, above {LINEAR_AMPLITUDE} (lambda0 = 1.2 gives 0.19), "
+                     f"and large oscillations are slower (docs/validation.md)")
     if not res.get("fit_ok", True):
         lines.append(f"fit: {res.get('fit_error')}")
     if wall is not None:
