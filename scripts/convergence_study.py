@@ -1,7 +1,7 @@
 """Convergence of the lambda0 = 4, eta = 1 case (docs/validation.md): period and damping at dt = 0.005
-(the reference); at dt = 0.0025 from the same equilibrium drop (`--initial`); and at N = 10000 with
-the same physics (h, H, a, b, k, T0 and drop area; d0 0.75 -> 0.375, particle mass 1 -> 0.25, the
-settled threshold on kinetic energy per particle scaled with the mass).
+(the reference); at dt = 0.0025 from the same equilibrium drop (`--initial`); and at N = 5041 and
+10000 with the same physics (h, H, a, b, k, T0 and drop area; d0 0.75 -> 0.528 -> 0.375, particle
+mass 1 -> 0.496 -> 0.25, the settled threshold on kinetic energy per particle scaled with the mass).
 With --study mts, the same comparison for multiple time stepping of the cohesive force
 (model.cohesive_every = 5, 10, 20, each from the reference's equilibrium drop), with two round-off
 controls (the exact scheme at Verlet skins 0.3 and 0.5). With --study dt, time steps of 0.01 and 0.02
@@ -10,10 +10,15 @@ time units.
 
     .venv/bin/python scripts/convergence_study.py OUTDIR [--study convergence|mts|dt] [--threads N]
                                                   [--reference RUN.h5] [--t-fit T] [--no-run]
+                                                  [--cases NAME,...] [--set KEY=VALUE ...]
+
+--set adds configuration overrides to every case (for example the same study with KGC:
+--set model.kgc=true --set equilibrate.kgc=true); --cases runs and compares only those cases
+(the reference always).
 
 Runs that are complete in OUTDIR are reused; --reference reuses a finished dt = 0.005 run (for example
 the lambda0 = 4, eta = 1 run of `vdwdrop paper`). The N = 10000 case costs about 16 times the
-reference (4 times the particles, each with 4 times the neighbours).
+reference (4 times the particles, each with 4 times the neighbours), N = 5041 about 4 times.
 """
 
 import argparse
@@ -30,6 +35,8 @@ from vdwdrop.sweep import _completed, _recorded_wall
 CASES = {  # name: (overrides, start from the reference's equilibrium drop)
     "reference": ([], False),
     "dt0.0025": (["model.dt=0.0025", "experiment.sample_every=40"], True),
+    "n5041": (["drop.nx=71", "drop.ny=71", "drop.spacing=0.528169", "drop.mass=0.495933",
+               "equilibrate.kinetic_per_particle=9.92e-6"], False),
     "n10000": (["drop.nx=100", "drop.ny=100", "drop.spacing=0.375", "drop.mass=0.25",
                 "equilibrate.kinetic_per_particle=5e-6"], False),
 }
@@ -50,6 +57,19 @@ STUDIES = {"convergence": CASES, "mts": MTS_CASES, "dt": DT_CASES}
 COMMON = ["experiment.frame_every=5", "output.plots=false"]
 
 
+def timeline(t, lam):
+    """The first two times lambda crosses 1 (linear interpolation) and the first minimum (t, lambda)."""
+    d = lam - 1.0
+    idx = np.nonzero(((d[:-1] > 0) & (d[1:] <= 0)) | ((d[:-1] < 0) & (d[1:] >= 0)))[0][:2]
+    crossings = [float(t[k] + (1.0 - lam[k]) * (t[k + 1] - t[k]) / (lam[k + 1] - lam[k])) for k in idx]
+    first_min = None
+    if len(idx):
+        after = np.arange(idx[0], len(lam) if len(idx) < 2 else idx[1] + 1)
+        k = after[np.argmin(lam[after])]
+        first_min = (float(t[k]), float(lam[k]))
+    return crossings, first_min
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("outdir")
@@ -58,9 +78,18 @@ def main():
     ap.add_argument("--reference", help="a finished dt = 0.005, N = 2500 run file to reuse")
     ap.add_argument("--t-fit", type=float, help="fit every case over 0 <= t <= T (default: the shortest run)")
     ap.add_argument("--no-run", action="store_true", help="only compare the runs in OUTDIR, finished or not")
+    ap.add_argument("--cases", help="comma-separated cases to run and compare (the reference always)")
+    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                    help="a configuration override for every case (repeatable)")
     args = ap.parse_args()
     files = {}
     cases = STUDIES[args.study]
+    if args.cases:
+        wanted = set(args.cases.split(",")) | {"reference"}
+        unknown = wanted - set(cases)
+        if unknown:
+            ap.error(f"--cases: {', '.join(sorted(unknown))} not in {', '.join(cases)}")
+        cases = {name: case for name, case in cases.items() if name in wanted}
     for name, (sets, same_drop) in cases.items():
         if name == "reference" and args.reference:
             files[name] = args.reference
@@ -73,7 +102,7 @@ def main():
         cmd = [sys.executable, "-m", "vdwdrop", "run", "-q", "-o", out, "--threads", str(args.threads)]
         if same_drop:
             cmd += ["--initial", files["reference"]]
-        for s in COMMON + sets + [f"equilibrate.cache_dir='{os.path.join(args.outdir, 'cache')}'"]:
+        for s in COMMON + args.sets + sets + [f"equilibrate.cache_dir='{os.path.join(args.outdir, 'cache')}'"]:
             cmd += ["--set", s]
         print(" ".join(cmd), flush=True)
         subprocess.run(cmd, check=True)
@@ -101,6 +130,26 @@ def main():
         print(f"| {name} | {n} | {m['dt']} | {m['shepard_every']} steps | {m.get('cohesive_every', 1)} | {a['period']:.2f} ± {a['period_err']:.2f} | "
               f"{a['damping']:.5f} ± {a['damping_err']:.1g} | {dp:+.2%} | {dg:+.2%} | {_recorded_wall(run):.0f} | "
               f"{run.attrs.get('status', '?')} |")
+    # Order of convergence in the spacing and the extrapolated limit, from the three resolutions.
+    series = [name for name in ("reference", "n5041", "n10000") if name in rows]
+    if len(series) == 3:
+        spacing = [runs[name].config["drop"]["spacing"] for name in series]
+        print("\nresolution (d0 = " + ", ".join(f"{d:.4g}" for d in spacing) + ")")
+        for key in ("period", "damping"):
+            values = [rows[name][key] for name in series]
+            try:
+                r = analysis.richardson_extrapolation(spacing, values)
+            except ValueError as e:
+                print(f"{key}: {', '.join(f'{v:.5g}' for v in values)}; {e}")
+                continue
+            print(f"{key}: {', '.join(f'{v:.5g}' for v in values)}; order {r['order']:.2f}, limit {r['limit']:.5g}, "
+                  f"finest {r['finest_minus_limit'] / r['limit']:+.1%} from it")
+    print("\n| case | lambda = 1 at | first minimum of lambda |")
+    print("|---|---|---|")
+    for name, run in runs.items():
+        crossings, first_min = timeline(run.timeseries["time"], run.timeseries["aspect_ratio_fixed"])
+        fm = f"{first_min[1]:.4f} at t = {first_min[0]:.1f}" if first_min else "none"
+        print(f"| {name} | {', '.join(f'{c:.1f}' for c in crossings)} | {fm} |")
     # How far each run's ln(lambda) is from the reference's up to time t (samples at equal times).
     ref_ts = runs["reference"].timeseries
     marks = (10, 50, 100, 200, 400)
