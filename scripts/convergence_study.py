@@ -119,15 +119,22 @@ def main():
         keep = ts["time"] <= t_fit + 1e-9
         rows[name] = analysis.fit_oscillation(ts["time"][keep], ts["aspect_ratio_fixed"][keep])
     ref = rows["reference"]
-    print("| case | N | dt | Shepard every | cohesive every | period | damping | Δperiod | Δdamping | run wall (s) | status |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    # sigma = P R of each run's equilibrium drop (its stored analysis) and the period in capillary
+    # time, tau = period (sigma / rho R^3)^(1/2): what is left of a period change once sigma's is out.
+    print("| case | N | dt | Shepard every | cohesive every | sigma = P R | period | tau | damping | Δperiod | Δdamping "
+          "| run wall (s) | status |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for name, a in rows.items():
         run = runs[name]
         m = run.config["model"]
         n = run.config["drop"]["nx"] * run.config["drop"]["ny"]
         dp = (a["period"] - ref["period"]) / ref["period"]
         dg = (a["damping"] - ref["damping"]) / ref["damping"]
-        print(f"| {name} | {n} | {m['dt']} | {m['shepard_every']} steps | {m.get('cohesive_every', 1)} | {a['period']:.2f} ± {a['period_err']:.2f} | "
+        sigma = run.analysis.get("sigma_laplace", np.nan)
+        tau = a["period"] * np.sqrt(sigma / (run.analysis.get("interior_density", np.nan)
+                                              * run.analysis.get("radius", np.nan) ** 3))
+        print(f"| {name} | {n} | {m['dt']} | {m['shepard_every']} steps | {m.get('cohesive_every', 1)} | {sigma:.4g} | "
+              f"{a['period']:.2f} ± {a['period_err']:.2f} | {tau:.4f} | "
               f"{a['damping']:.5f} ± {a['damping_err']:.1g} | {dp:+.2%} | {dg:+.2%} | {_recorded_wall(run):.0f} | "
               f"{run.attrs.get('status', '?')} |")
     # Order of convergence in the spacing and the extrapolated limit, from the three resolutions.
