@@ -161,3 +161,21 @@ def test_summary_says_when_linear_theory_does_not_apply():
     large = summary_text({"period": 222.0, "amplitude": 1.47})
     assert "note:" not in small
     assert "note: linear theory" in large and "1.47" in large and str(LINEAR_AMPLITUDE) in large
+
+
+def test_summary_says_when_the_arrangement_rigidity_raises_the_damping():
+    from types import SimpleNamespace
+
+    from vdwdrop.runner import RIGID_H_OVER_D0, summary_text
+
+    def run(h, spacing, kgc=False):
+        config = {"model": {"h": h, "kgc": kgc, "kernel": "hyperbolic"}, "drop": {"spacing": spacing},
+                  "experiment": {"aspect_ratio": 1.2}}
+        return SimpleNamespace(config=config, equilibrium={"positions": np.zeros((4, 2))})
+
+    small = {"period": 180.0, "amplitude": 0.19}
+    default = summary_text(small, run(1.35, 0.75))
+    assert "h/d0 = 1.80" in default and "rigidity" in default and str(RIGID_H_OVER_D0) in default
+    assert "rigidity" not in summary_text(small, run(1.35, 0.375))  # h/d0 = 3.6
+    assert "rigidity" not in summary_text(small, run(1.35, 0.75, kgc=True))
+    assert "rigidity" not in summary_text({"period": 222.0, "amplitude": 1.47}, run(1.35, 0.75))

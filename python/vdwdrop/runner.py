@@ -73,6 +73,9 @@ def analyze_run(h5_path, write=True) -> dict:
 
 # Amplitude of ln(lambda) above which the summary says that linear theory does not apply.
 LINEAR_AMPLITUDE = 0.25
+# h/d0 below which the summary says that the plain sums' rigidity raises a small oscillation's damping
+# (docs/validation.md, "Damping of the small-amplitude oscillation": 11 % above the exact mode at 3.6).
+RIGID_H_OVER_D0 = 3.6
 
 
 def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
@@ -105,6 +108,14 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
         lines.append(f"note: linear theory and the frequency's sigma are for small oscillations; this one's amplitude "
                      f"of ln lambda is {abs(amplitude):.2f}, above {LINEAR_AMPLITUDE} (lambda0 = 1.2 gives 0.19), "
                      f"and large oscillations are slower (docs/validation.md)")
+    model = run.config.get("model", {}) if run is not None else {}
+    spacing = run.config.get("drop", {}).get("spacing") if run is not None else None
+    if (isinstance(amplitude, (int, float)) and np.isfinite(amplitude) and abs(amplitude) <= LINEAR_AMPLITUDE
+            and not model.get("kgc") and model.get("h") and spacing and model["h"] / spacing < RIGID_H_OVER_D0):
+        lines.append(f"note: at h/d0 = {model['h'] / spacing:.2f}, below {RIGID_H_OVER_D0}, the particle arrangement's "
+                     f"shear rigidity raises the damping of small oscillations above the liquid's (at the default "
+                     f"h/d0 = 1.8, 30-60 % above the exact normal mode's; docs/validation.md, \"Damping of the "
+                     f"small-amplitude oscillation\"): take the damping as an upper estimate")
     if not res.get("fit_ok", True):
         lines.append(f"fit: {res.get('fit_error')}")
     if wall is not None:
