@@ -178,4 +178,7 @@ def test_summary_says_when_the_arrangement_rigidity_raises_the_damping():
     assert "h/d0 = 1.80" in default and "rigidity" in default and str(RIGID_H_OVER_D0) in default
     assert "rigidity" not in summary_text(small, run(1.35, 0.375))  # h/d0 = 3.6
     assert "rigidity" not in summary_text(small, run(1.35, 0.75, kgc=True))
+    cubic = run(1.35, 0.75)
+    cubic.config["model"]["kernel"] = "cubic"
+    assert "rigidity" not in summary_text(small, cubic)  # measured with the hyperbolic kernel only
     assert "rigidity" not in summary_text({"period": 222.0, "amplitude": 1.47}, run(1.35, 0.75))

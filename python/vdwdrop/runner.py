@@ -73,8 +73,9 @@ def analyze_run(h5_path, write=True) -> dict:
 
 # Amplitude of ln(lambda) above which the summary says that linear theory does not apply.
 LINEAR_AMPLITUDE = 0.25
-# h/d0 below which the summary says that the plain sums' rigidity raises a small oscillation's damping
-# (docs/validation.md, "Damping of the small-amplitude oscillation": 11 % above the exact mode at 3.6).
+# h/d0 (model.h / drop.spacing) below which the summary says that the plain sums' rigidity raises a
+# small oscillation's damping: the finest measured, 11 % above the exact mode with the hyperbolic
+# kernel (docs/validation.md, "Damping of the small-amplitude oscillation"; 31-63 % at 1.8-2.9).
 RIGID_H_OVER_D0 = 3.6
 
 
@@ -111,11 +112,12 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
     model = run.config.get("model", {}) if run is not None else {}
     spacing = run.config.get("drop", {}).get("spacing") if run is not None else None
     if (isinstance(amplitude, (int, float)) and np.isfinite(amplitude) and abs(amplitude) <= LINEAR_AMPLITUDE
-            and not model.get("kgc") and model.get("h") and spacing and model["h"] / spacing < RIGID_H_OVER_D0):
-        lines.append(f"note: at h/d0 = {model['h'] / spacing:.2f}, below {RIGID_H_OVER_D0}, the particle arrangement's "
-                     f"shear rigidity raises the damping of small oscillations above the liquid's (at the default "
-                     f"h/d0 = 1.8, 30-60 % above the exact normal mode's; docs/validation.md, \"Damping of the "
-                     f"small-amplitude oscillation\"): take the damping as an upper estimate")
+            and not model.get("kgc") and model.get("kernel") == "hyperbolic" and model.get("h") and spacing
+            and model["h"] / spacing < RIGID_H_OVER_D0):
+        lines.append(f"note: at h/d0 = {model['h'] / spacing:.2f} (model.h / drop.spacing), below {RIGID_H_OVER_D0}, "
+                     f"the particle arrangement's shear rigidity raises the damping of small oscillations above the "
+                     f"liquid's (at the default h/d0 = 1.8, 30-63 % above the exact normal mode's; docs/validation.md, "
+                     f"\"Damping of the small-amplitude oscillation\"): take the damping as an upper estimate")
     if not res.get("fit_ok", True):
         lines.append(f"fit: {res.get('fit_error')}")
     if wall is not None:
