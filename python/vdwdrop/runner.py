@@ -117,7 +117,8 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
         lines.append(f"note: at h/d0 = {model['h'] / spacing:.2f} (model.h / drop.spacing), below {RIGID_H_OVER_D0}, "
                      f"the particle arrangement's shear rigidity raises the damping of small oscillations above the "
                      f"liquid's (at the default h/d0 = 1.8, 30-63 % above the exact normal mode's; docs/validation.md, "
-                     f"\"Damping of the small-amplitude oscillation\"): take the damping as an upper estimate")
+                     f"\"Damping of the small-amplitude oscillation\"): take the damping as an upper estimate, or run KGC "
+                     f"with the summed density (docs/validation.md, \"KGC with the summed density\")")
     if not res.get("fit_ok", True):
         lines.append(f"fit: {res.get('fit_error')}")
     if wall is not None:
