@@ -75,7 +75,7 @@ def analyze_run(h5_path, write=True) -> dict:
 LINEAR_AMPLITUDE = 0.25
 # h/d0 (model.h / drop.spacing) below which the summary says that the plain sums' rigidity raises a
 # small oscillation's damping: the finest measured, 11 % above the exact mode with the hyperbolic
-# kernel (docs/validation.md, "Damping of the small-amplitude oscillation"; 31-63 % at 1.8-2.9).
+# kernel (docs/validation.md, "Damping of the small-amplitude oscillation"; 6-78 % at 1.8-2.9).
 RIGID_H_OVER_D0 = 3.6
 
 
@@ -105,15 +105,15 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
         f"energy drift: {f('energy_drift', '{:.2e}')} (relative, over the free run)",
     ]
     amplitude = res.get("amplitude", math.nan)
-    if isinstance(amplitude, (int, float)) and np.isfinite(amplitude) and abs(amplitude) > LINEAR_AMPLITUDE:
+    fitted = isinstance(amplitude, (int, float)) and np.isfinite(amplitude)
+    if fitted and abs(amplitude) > LINEAR_AMPLITUDE:
         lines.append(f"note: linear theory and the frequency's sigma are for small oscillations; this one's amplitude "
                      f"of ln lambda is {abs(amplitude):.2f}, above {LINEAR_AMPLITUDE} (lambda0 = 1.2 gives 0.19), "
                      f"and large oscillations are slower (docs/validation.md)")
     model = run.config.get("model", {}) if run is not None else {}
     spacing = run.config.get("drop", {}).get("spacing") if run is not None else None
-    if (isinstance(amplitude, (int, float)) and np.isfinite(amplitude) and abs(amplitude) <= LINEAR_AMPLITUDE
-            and not model.get("kgc") and model.get("kernel") == "hyperbolic" and model.get("h") and spacing
-            and model["h"] / spacing < RIGID_H_OVER_D0):
+    if (fitted and abs(amplitude) <= LINEAR_AMPLITUDE and not model.get("kgc") and model.get("kernel") == "hyperbolic"
+            and model.get("h") and spacing and model["h"] / spacing < RIGID_H_OVER_D0):
         lines.append(f"note: at h/d0 = {model['h'] / spacing:.2f} (model.h / drop.spacing), below {RIGID_H_OVER_D0}, "
                      f"the particle arrangement's shear rigidity raises the damping of small oscillations above the "
                      f"liquid's (at the default h/d0 = 1.8, 30-63 % above the exact normal mode's; docs/validation.md, "
