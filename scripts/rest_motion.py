@@ -1,0 +1,62 @@
+"""Where a drop's motion at rest lives, and whether its density still matches its positions
+(docs/validation.md, "The paper's drop").
+
+For each run file (a free run at rest, experiment.aspect_ratio = 1) and each time it prints the total
+kinetic energy and mean temperature of the time series, and from the nearest frame: the kinetic energy
+in radial bands (r < 10, 10-16, 16-19, beyond 19, about the centre of mass), the
+mean cosine between the velocities of particles closer than 0.9 (near 1 for a flow on the drop's
+scale, near 0 for one on the particles'), the nearest-neighbour distance (least and mean), and, per
+band, the mean of rho_i minus the normalised summation density of the frame's positions
+(scripts/shear_density.py's sum): zero at every time for a summed density, and for a continuity
+density the part of it that no longer follows the positions.
+
+    .venv/bin/python scripts/rest_motion.py RUN.h5 [RUN.h5 ...] [--times 0,40,80,200] [--h 1.35]
+"""
+
+import argparse
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+import vdwdrop
+from shear_density import normalised_sum
+from vdwdrop.io import RunFile
+
+BANDS = ((0, 10), (10, 16), (16, 19), (19, np.inf))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--times", default="0,40,80,200")
+    ap.add_argument("--h", type=float, default=1.35, help="smoothing length of the hyperbolic kernel")
+    a = ap.parse_args()
+    kernel = vdwdrop.Kernel("hyperbolic", a.h)
+    names = ", ".join(f"{lo:g}-{hi:g}" for lo, hi in BANDS)
+    print(f"run | t | kinetic energy, mean T | kinetic energy in r = {names} | velocity cosine | nearest neighbour least / mean | "
+          f"rho - normalised sum in r = {names}")
+    for path in a.runs:
+        run = RunFile(path)
+        frames, series = run.frames, run.timeseries
+        m = run.equilibrium["mass"]
+        for t in (float(v) for v in a.times.split(",")):
+            q = int(np.argmin(np.abs(series["time"] - t)))
+            k = int(np.argmin(np.abs(frames["time"] - t)))
+            x, u, rho = frames["positions"][k], frames["velocities"][k], frames["density"][k]
+            r = np.linalg.norm(x - (m[:, None] * x).sum(axis=0) / m.sum(), axis=1)
+            kinetic = 0.5 * m * (u ** 2).sum(axis=1)
+            tree = cKDTree(x)
+            pairs = tree.query_pairs(0.9, output_type="ndarray")
+            ui, uj = u[pairs[:, 0]], u[pairs[:, 1]]
+            cosine = (ui * uj).sum(axis=1) / (np.linalg.norm(ui, axis=1) * np.linalg.norm(uj, axis=1) + 1e-300)
+            nearest = tree.query(x, k=2)[0][:, 1]
+            offset = rho - normalised_sum(x, m, kernel)
+            bands = [(r >= lo) & (r < hi) for lo, hi in BANDS]
+            print(f"{path} | {series['time'][q]:.0f} | {series['kinetic'][q]:.3f}, {series['temperature'][q]:.4f} | "
+                  + f"(frame t = {frames['time'][k]:.0f}) " + " / ".join(f"{kinetic[b].sum():.3f}" for b in bands)
+                  + f" | {cosine.mean():.2f} | {nearest.min():.3f} / {nearest.mean():.3f} | "
+                  + " / ".join(f"{offset[b].mean():+.4f}" for b in bands))
+
+
+if __name__ == "__main__":
+    main()
