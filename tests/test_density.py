@@ -123,3 +123,22 @@ def test_plain_continuity_density_keeps_its_offset_from_the_summed_density():
     coarse, fine = _continuity_offset_change(0.005), _continuity_offset_change(0.0025)
     assert coarse < 6.6e-5 and coarse / fine > 3.0
     assert _continuity_offset_change(0.0025, kgc=True) > 1e-3
+
+
+def test_a_summed_free_run_that_the_shear_takes_past_the_limit_says_why():
+    # A dense lattice (plain sum 1.97 < 1/b = 2) sheared to lambda0 = 5: its plain kernel sums pass
+    # 1/b though no area changed. The free run refuses it with the parameter to change; the
+    # continuity density keeps the unsheared value and runs.
+    from vdwdrop import config, experiment
+
+    cfg = config.load_config(overrides=["drop.nx=10", "drop.ny=10", "experiment.aspect_ratio=5.0",
+                                        "experiment.t_end=0.1", 'model.density="summation"'])
+    drop = vdwdrop.Drop.lattice(10, 10, spacing=0.75, temperature=0.2, mass=1.08)
+    vdwdrop.Integrator(drop, density="summation")
+    assert drop.density.max() < 2
+    drop.deform(5.0)
+    with pytest.raises(ValueError, match=r"model\.density = 'summation'.*aspect_ratio = 5.*continuity"):
+        experiment.oscillate(drop.copy(), cfg)
+    cfg["model"]["density"] = "continuity"
+    result = experiment.oscillate(drop, cfg)
+    assert result.integrator.time == pytest.approx(0.1)

@@ -263,6 +263,22 @@ class OscillationResult:
     completed: bool = False
 
 
+def _free_run_integrator(drop, cfg):
+    """The free run's Integrator; a summed density that the shear took past 1/b says why."""
+    try:
+        return Integrator(drop, **integrator_kwargs(cfg))
+    except ValueError as err:
+        density = cfg["model"]["density"]
+        if density == "continuity" or not str(err).startswith("density: particle"):
+            raise
+        raise ValueError(
+            f"{err}. model.density = {density!r} sums the density from the positions, and the kernel sums of "
+            f"the sheared drop (experiment.aspect_ratio = {cfg['experiment']['aspect_ratio']:g}) rise though "
+            "its area does not; at strong shears they pass 1/beta at any spacing (docs/validation.md, \"Why "
+            "the free run does not sum its density\"). model.density = \"continuity\" (the default) carries "
+            "such a shear") from None
+
+
 def oscillate(drop, cfg=None, *, writer=None, progress=False, keep_frames=None, stop=None,
               checkpoint_path=None, resume=None):
     """Free oscillation (no thermostat, no damping) of ``drop`` for cfg['experiment']['t_end'].
@@ -287,7 +303,7 @@ def oscillate(drop, cfg=None, *, writer=None, progress=False, keep_frames=None, 
         drop, integ = restore_integrator(resume, lambda d: Integrator(d, **integrator_kwargs(cfg)))
         r_in = float(resume["state"]["interior_radius"])
     else:
-        integ = Integrator(drop, **integrator_kwargs(cfg))
+        integ = _free_run_integrator(drop, cfg)
         rho_in, R = interior_density_and_radius(drop, ex["interior_radius"])
         r_in = ex["interior_radius"] * R
     n = len(drop)
