@@ -8,7 +8,9 @@ mean cosine between the velocities of particles closer than 0.9 (near 1 for a fl
 scale, near 0 for one on the particles'), the nearest-neighbour distance (least and mean), and, per
 band, the mean of rho_i minus the normalised summation density of the frame's positions
 (scripts/shear_density.py's sum): zero at every time for a summed density, and for a continuity
-density the part of it that no longer follows the positions.
+density the part of it that no longer follows the positions. Last, how many of the particles that
+started beyond r = 16 (the frame at t = 0) have since moved by more than 0.3 in r: the exchange
+between the layers of the interface.
 
     .venv/bin/python scripts/rest_motion.py RUN.h5 [RUN.h5 ...] [--times 0,40,80,200] [--h 1.35]
 """
@@ -34,16 +36,21 @@ def main():
     kernel = vdwdrop.Kernel("hyperbolic", a.h)
     names = ", ".join(f"{lo:g}-{hi:g}" for lo, hi in BANDS)
     print(f"run | t | kinetic energy, mean T | kinetic energy in r = {names} | velocity cosine | nearest neighbour least / mean | "
-          f"rho - normalised sum in r = {names}")
+          f"rho - normalised sum in r = {names} | moved > 0.3 in r, of those beyond r = 16 at t = 0")
     for path in a.runs:
         run = RunFile(path)
         frames, series = run.frames, run.timeseries
         m = run.equilibrium["mass"]
+
+        def radii(x):
+            return np.linalg.norm(x - (m[:, None] * x).sum(axis=0) / m.sum(), axis=1)
+
+        r0 = radii(frames["positions"][0])
         for t in (float(v) for v in a.times.split(",")):
             q = int(np.argmin(np.abs(series["time"] - t)))
             k = int(np.argmin(np.abs(frames["time"] - t)))
             x, u, rho = frames["positions"][k], frames["velocities"][k], frames["density"][k]
-            r = np.linalg.norm(x - (m[:, None] * x).sum(axis=0) / m.sum(), axis=1)
+            r = radii(x)
             kinetic = 0.5 * m * (u ** 2).sum(axis=1)
             tree = cKDTree(x)
             pairs = tree.query_pairs(0.9, output_type="ndarray")
@@ -55,7 +62,8 @@ def main():
             print(f"{path} | {series['time'][q]:.0f} | {series['kinetic'][q]:.3f}, {series['temperature'][q]:.4f} | "
                   + f"(frame t = {frames['time'][k]:.0f}) " + " / ".join(f"{kinetic[b].sum():.3f}" for b in bands)
                   + f" | {cosine.mean():.2f} | {nearest.min():.3f} / {nearest.mean():.3f} | "
-                  + " / ".join(f"{offset[b].mean():+.4f}" for b in bands))
+                  + " / ".join(f"{offset[b].mean():+.4f}" for b in bands)
+                  + f" | {int((np.abs(r - r0)[r0 > 16] > 0.3).sum())}")
 
 
 if __name__ == "__main__":
