@@ -45,6 +45,10 @@ def test_run_writes_every_documented_dataset(run_dir):
         assert f["frames/positions"].shape == (7, n, 2) and f["frames/density"].shape == (7, n)
         for key in ("period", "damping", "amplitude", "energy_drift", "interior_density", "radius"):
             assert key in f["analysis"].attrs
+        T_last, x_last, m = f["frames/temperature"][-1], f["frames/positions"][-1], f["equilibrium/mass"][:]
+        core = np.linalg.norm(x_last - (m[:, None] * x_last).sum(0) / m.sum(), axis=1) < 0.5 * f["analysis"].attrs["radius"]
+        assert f["analysis"].attrs["core_temperature_end"] == pytest.approx(T_last[core].mean(), rel=1e-12)
+        assert f["analysis"].attrs["temperature_end"] == f["timeseries/temperature"][-1]
     run = io.RunFile(h5)
     ts = run.timeseries
     assert ts["aspect_ratio_fixed"][0] == pytest.approx(4.0, rel=0.05)
@@ -161,6 +165,25 @@ def test_summary_says_when_linear_theory_does_not_apply():
     large = summary_text({"period": 222.0, "amplitude": 1.47})
     assert "note:" not in small
     assert "note: linear theory" in large and "1.47" in large and str(LINEAR_AMPLITUDE) in large
+
+
+def test_summary_gives_the_temperatures_and_says_when_kgc_warms_the_drop():
+    from types import SimpleNamespace
+
+    from vdwdrop.runner import summary_text
+
+    def run(kgc, density):
+        config = {"model": {"h": 1.35, "kgc": kgc, "kernel": "hyperbolic", "density": density},
+                  "drop": {"spacing": 0.75}, "experiment": {"aspect_ratio": 4.0}}
+        return SimpleNamespace(config=config, equilibrium={"positions": np.zeros((4, 2))})
+
+    res = {"period": 209.0, "amplitude": 1.41, "temperature_start": 0.2, "temperature_end": 0.2735,
+           "core_temperature_end": 0.2741}
+    text = summary_text(res, run(True, "continuity"))
+    assert "temperature: mean 0.2000 at the start of the free run, 0.2735 at its end (0.2741 within R/2)" in text
+    assert "grows beneath the surface" in text
+    assert "grows beneath the surface" not in summary_text(res, run(True, "normalised_summation"))
+    assert "grows beneath the surface" not in summary_text(res, run(False, "continuity"))
 
 
 def test_summary_says_when_the_arrangement_rigidity_raises_the_damping():

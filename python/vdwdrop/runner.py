@@ -18,6 +18,15 @@ from .io import RunFile, RunWriter, write_xdmf
 __all__ = ["run_experiment", "analyze_run", "summary_text"]
 
 
+def _core_temperature(frames, mass, radius) -> float:
+    """Mass-weighted mean temperature within radius/2 of the centre of mass in the last frame."""
+    if not frames or not len(frames.get("time", ())) or mass is None or not np.isfinite(radius):
+        return math.nan
+    x, T = frames["positions"][-1], frames["temperature"][-1]
+    inside = np.linalg.norm(x - (mass[:, None] * x).sum(axis=0) / mass.sum(), axis=1) < 0.5 * radius
+    return float((mass[inside] * T[inside]).sum() / mass[inside].sum()) if inside.any() else math.nan
+
+
 def analyze_run(h5_path, write=True) -> dict:
     """Fit lambda(t) and derive the physics of a run file; stores the results in /analysis."""
     run = RunFile(h5_path)
@@ -59,6 +68,10 @@ def analyze_run(h5_path, write=True) -> dict:
     res["mode_damping"], res["mode_period"] = lin["mode_damping"], lin["mode_period"]
     e = ts.get("total_energy", np.array([]))
     res["energy_drift"] = float((e[-1] - e[0]) / abs(e[0])) if len(e) > 1 else math.nan
+    T = ts.get("temperature", np.array([]))
+    res["temperature_start"] = float(T[0]) if len(T) else math.nan
+    res["temperature_end"] = float(T[-1]) if len(T) else math.nan
+    res["core_temperature_end"] = _core_temperature(run.frames, (run.equilibrium or {}).get("mass"), R)
     res["t_end"] = float(t[-1]) if len(t) else math.nan
     if write:
         try:
@@ -103,6 +116,8 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
         f"Re = {f('reynolds', '{:.3g}')}",
         f"exact viscous normal mode (Laplace sigma): period {f('mode_period', '{:.2f}')}, damping {f('mode_damping', '{:.5f}')}",
         f"energy drift: {f('energy_drift', '{:.2e}')} (relative, over the free run)",
+        f"temperature: mean {f('temperature_start', '{:.4f}')} at the start of the free run, "
+        f"{f('temperature_end', '{:.4f}')} at its end ({f('core_temperature_end', '{:.4f}')} within R/2)",
     ]
     amplitude = res.get("amplitude", math.nan)
     fitted = isinstance(amplitude, (int, float)) and np.isfinite(amplitude)
@@ -119,6 +134,10 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
                      f"liquid's (at the default h/d0 = 1.8, 30-63 % above the exact normal mode's; docs/validation.md, "
                      f"\"Damping of the small-amplitude oscillation\"): take the damping as an upper estimate, or run KGC "
                      f"with the summed density (docs/validation.md, \"KGC with the summed density\")")
+    if model.get("kgc") and model.get("density", "continuity") == "continuity":
+        lines.append("note: with KGC and the continuity density a motion grows beneath the surface and warms the "
+                     "drop, at rest too (docs/validation.md, \"The paper's drop\"); for small oscillations "
+                     "KGC with model.density = \"normalised_summation\" has none")
     if not res.get("fit_ok", True):
         lines.append(f"fit: {res.get('fit_error')}")
     if wall is not None:
