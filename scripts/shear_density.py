@@ -4,16 +4,19 @@ Each run file's equilibrium drop is sheared, x' = x/(1+e), y' = (1+e) y with lam
 experiment's Drop.deform), and its normalised summation density rho_i = sum_j m_j W_ij / sum_j V_j W_ij
 (V_j = m_j / sum_k m_k W_jk, self included; physics.md section 4) is compared with the unsheared drop's.
 The shear keeps every area, so the fluid's density is unchanged and the continuity density keeps its
-value; whatever the sum changes by is the kernel's response to the new arrangement. Printed per drop and
-lambda0: the largest density (1/b = 2 is the van der Waals limit) and where it sits (r0 / R and polar
-angle before the shear, 90 degrees being the tips of the prolate drop), the relative change inside
-R - 5 (mean and largest) and within 1.5 of the surface (largest), and the repulsive pressure
-p = rho k T / (1 - b rho) that the interior's mean change adds at the drop's mean temperature
-(k = 1), against the Laplace pressure sigma / R of the run's one-drop sigma.
+value; whatever the sum changes by is the kernel's response to the new arrangement. With r0 a
+particle's distance from the centre before the shear and R the largest r0 (the outermost particle),
+it prints per drop and lambda0: the largest density (1/b = 2 is the van der Waals limit) and where it
+sits (r0 / R and polar angle before the shear, 90 degrees being the tips of the prolate drop), the
+relative change where r0 < R - 5 (mean and largest) and where r0 > R - 1.5 (largest), and the
+repulsive pressure p = rho k T / (1 - b rho) that the interior's mean change adds at the drop's mean
+temperature (k = 1). The lambda0 = 1 row gives the unsheared drop's largest density and the Laplace
+pressure sigma / R from the run's /analysis (its one-drop sigma and radius).
 
 With --smooth D0 the drops are instead square lattices of spacing D0 whose masses follow a smooth
 profile rho(r) = rho_b (1 - tanh((r - R) / w)) / 2 (--profile R,w,rho_b), a drop without the particle
-arrangement of an equilibrium surface.
+arrangement of an equilibrium surface; for each it prints the largest density before and after the
+shear and the largest relative change where the unsheared density exceeds 0.9 rho_b.
 
     .venv/bin/python scripts/shear_density.py RUN.h5 [RUN.h5 ...] [--ratios 2,3,4,5] [--h 1.35] [--b 0.5]
     .venv/bin/python scripts/shear_density.py --smooth 0.3,0.2 [--profile 19.8,0.8,1.9] [--ratios 4]
