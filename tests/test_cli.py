@@ -70,6 +70,34 @@ def test_analyze_plot_info_on_the_run(run_dir, capsys, tmp_path):
     assert "run_shapes.png" in made and any(m in made for m in ("run.mp4", "run.gif"))
 
 
+def test_analyze_fits_a_window_without_touching_the_file(run_dir, tmp_path, capsys):
+    # lambda(t) rewritten as ln lambda = 0.2 e^(-0.05 t) cos(2 pi t / 8) up to t = 20 and a faster
+    # oscillation after it: the window t <= 20 recovers the first, and the file's /analysis stays.
+    import shutil
+
+    from vdwdrop.runner import analyze_run
+
+    h5 = str(tmp_path / "window.h5")
+    shutil.copy(run_dir / "run.h5", h5)
+    with h5py.File(h5, "a") as f:
+        t = f["timeseries/time"][:]
+        y = np.where(t <= 20, 0.2 * np.exp(-0.05 * t) * np.cos(2 * np.pi * t / 8), 0.05 * np.cos(2 * np.pi * t / 3))
+        f["timeseries/aspect_ratio_fixed"][:] = np.exp(y)
+        stored = dict(f["analysis"].attrs)
+    window = analyze_run(h5, write=False, t_max=20.0)
+    full = analyze_run(h5, write=False)
+    assert window["fit_t_max"] == 20.0 and "fit_t_max" not in full
+    assert window["period"] == pytest.approx(8.0, rel=1e-6) and window["damping"] == pytest.approx(0.05, rel=1e-4)
+    assert full.get("period") != pytest.approx(8.0, rel=1e-3)
+    assert window["energy_drift"] == full["energy_drift"] and window["temperature_end"] == full["temperature_end"]
+    assert cli.main(["analyze", h5, "--t-max", "20"]) == 0
+    assert "(fitted over t <= 20)" in capsys.readouterr().out
+    with h5py.File(h5, "r") as f:
+        assert dict(f["analysis"].attrs).keys() == stored.keys()
+    with pytest.raises(ValueError, match="t_max"):
+        analyze_run(h5, write=False, t_max=-1.0)
+
+
 def test_analyze_recomputes_the_virial_pressure_of_older_files(run_dir, tmp_path):
     # Files from before the virial estimator hold the EOS pressure as interior_pressure and no
     # interior_pressure_eos; analyze recomputes the mechanical pressure from the stored drop.

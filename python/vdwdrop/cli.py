@@ -51,7 +51,7 @@ def _cmd_analyze(args):
     from .io import RunFile
     from .runner import analyze_run, summary_text
 
-    res = analyze_run(args.file, write=not args.no_write)
+    res = analyze_run(args.file, write=not args.no_write and args.t_max is None, t_max=args.t_max)
     print(summary_text(res, RunFile(args.file)))
     return 0
 
@@ -137,6 +137,8 @@ def build_parser():
     a = sub.add_parser("analyze", help="fit lambda(t) of a run file and print the summary")
     a.add_argument("file", help="RUN.h5")
     a.add_argument("--no-write", action="store_true", help="do not store the results in the file")
+    a.add_argument("--t-max", type=float, default=None, metavar="T",
+                   help="fit lambda(t) only up to time T of the free run (> 0); the file's /analysis keeps the full fit")
     a.set_defaults(func=_cmd_analyze)
 
     pl = sub.add_parser("plot", help="drop shapes, lambda(t) with its fit and the energy budget as PNG")

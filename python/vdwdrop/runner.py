@@ -27,8 +27,14 @@ def _core_temperature(frames, mass, radius) -> float:
     return float((mass[inside] * T[inside]).sum() / mass[inside].sum()) if inside.any() else math.nan
 
 
-def analyze_run(h5_path, write=True) -> dict:
-    """Fit lambda(t) and derive the physics of a run file; stores the results in /analysis."""
+def analyze_run(h5_path, write=True, t_max=None) -> dict:
+    """Fit lambda(t) and derive the physics of a run file; stores the results in /analysis.
+
+    With ``t_max`` the oscillation is fitted to the samples with t <= t_max only (the fit's window;
+    the energy drift and temperatures stay those of the whole free run), and ``fit_t_max`` records it.
+    """
+    if t_max is not None and not (t_max > 0 and math.isfinite(t_max)):
+        raise ValueError(f"t_max: the fit window must be a positive time, got {t_max}")
     run = RunFile(h5_path)
     ts = run.timeseries
     cfg = run.config
@@ -38,8 +44,11 @@ def analyze_run(h5_path, write=True) -> dict:
     R = float(info.get("radius", math.nan))
     res: dict = {}
     t, lam = ts.get("time", np.array([])), ts.get("aspect_ratio_fixed", np.array([]))
+    window = t <= t_max if t_max is not None else np.ones(len(t), dtype=bool)
+    if t_max is not None:
+        res["fit_t_max"] = float(t_max)
     try:
-        fit = analysis.fit_oscillation(t, lam)
+        fit = analysis.fit_oscillation(t[window], lam[window])
         res.update(fit)
         res["fit_ok"] = True
     except (ValueError, RuntimeError) as err:
@@ -109,7 +118,8 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
         f"equilibrium: interior density {f('interior_density', '{:.5f}')}, radius {f('radius', '{:.3f}')}",
         f"oscillation: period {f('period', '{:.2f}')} ± {f('period_err', '{:.2f}')}, "
         f"damping {f('damping', '{:.5f}')} ± {f('damping_err', '{:.5f}')}, "
-        f"amplitude (ln lambda) {f('amplitude', '{:.3f}')} ± {f('amplitude_err', '{:.3f}')}",
+        f"amplitude (ln lambda) {f('amplitude', '{:.3f}')} ± {f('amplitude_err', '{:.3f}')}"
+        + (f" (fitted over t <= {res['fit_t_max']:g})" if "fit_t_max" in res else ""),
         f"surface tension: Laplace (one drop) {f('sigma_laplace', '{:.3g}')}, from the measured frequency "
         f"{f('sigma_from_frequency', '{:.3g}')} (Re = {f('reynolds_from_frequency', '{:.3g}')})",
         f"linear theory (Laplace sigma): period {f('linear_period', '{:.2f}')}, damping {f('linear_gamma2', '{:.5f}')}; "
