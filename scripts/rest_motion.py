@@ -10,7 +10,8 @@ band, the mean of rho_i minus the normalised summation density of the frame's po
 (scripts/shear_density.py's sum): zero at every time for a summed density, and for a continuity
 density the part of it that no longer follows the positions. Last, how many of the particles that
 started beyond r = 16 (the frame at t = 0) have since moved by more than 0.3 in r: the exchange
-between the layers of the interface.
+between the layers of the interface. After each run's rows, the shape noise at rest: the standard
+deviation and the largest magnitude of ln lambda (the time series' aspect_ratio_fixed).
 
     .venv/bin/python scripts/rest_motion.py RUN.h5 [RUN.h5 ...] [--times 0,40,80,200] [--h 1.35]
 """
@@ -64,6 +65,8 @@ def main():
                   + f" | {cosine.mean():.2f} | {nearest.min():.3f} / {nearest.mean():.3f} | "
                   + " / ".join(f"{offset[b].mean():+.4f}" for b in bands)
                   + f" | {int((np.abs(r - r0)[r0 > 16] > 0.3).sum())}")
+        shape = np.log(series["aspect_ratio_fixed"])
+        print(f"{path} | shape noise: ln lambda std {shape.std():.5f}, largest |ln lambda| {np.abs(shape).max():.5f}")
 
 
 if __name__ == "__main__":
