@@ -13,7 +13,9 @@ started beyond r = 16 (the frame at t = 0) have since moved by more than 0.3 in 
 between the layers of the interface. After each run's rows, the shape noise at rest (the standard
 deviation and the largest magnitude of ln lambda, the time series' aspect_ratio_fixed) and, per
 band at t = 0, the mean of |sum_j V_j grad_i W^H_ij| (V_j = m_j / rho_j, the long kernel of
---H), which is zero where the long kernel's support is full and marks the interface.
+--H), which is zero where the long kernel's support is full and marks the interface, the mean of
+the weight w_i = min(1, that / --threshold) of bench/experiments/interface_relaxed_density.diff,
+and the fraction of all particles with w_i > 0.5.
 
     .venv/bin/python scripts/rest_motion.py RUN.h5 [RUN.h5 ...] [--times 0,40,80,200] [--h 1.35]
 """
@@ -36,6 +38,7 @@ def main():
     ap.add_argument("--times", default="0,40,80,200")
     ap.add_argument("--h", type=float, default=1.35, help="smoothing length of the hyperbolic kernel")
     ap.add_argument("--H", type=float, default=2.7, help="smoothing length of the long (cohesive) kernel")
+    ap.add_argument("--threshold", type=float, default=0.005, help="gradient at which the interface weight reaches 1")
     a = ap.parse_args()
     kernel = vdwdrop.Kernel("hyperbolic", a.h)
     long_kernel = vdwdrop.Kernel("hyperbolic", a.H)
@@ -79,7 +82,10 @@ def main():
         grad = np.linalg.norm(np.column_stack([np.bincount(i, g[:, 0], len(x0)), np.bincount(i, g[:, 1], len(x0))]), axis=1)
         print(f"{path} | shape noise: ln lambda std {shape.std():.5f}, largest |ln lambda| {np.abs(shape).max():.5f} | "
               f"|sum_j V_j grad W^H_ij| at t = 0 in r = {names}: "
-              + " / ".join(f"{grad[(r0 >= lo) & (r0 < hi)].mean():.4f}" for lo, hi in BANDS))
+              + " / ".join(f"{grad[(r0 >= lo) & (r0 < hi)].mean():.4f}" for lo, hi in BANDS)
+              + " | weight: " + " / ".join(f"{np.minimum(1, grad / a.threshold)[(r0 >= lo) & (r0 < hi)].mean():.2f}"
+                                          for lo, hi in BANDS)
+              + f", above 0.5 for {(np.minimum(1, grad / a.threshold) > 0.5).mean():.0%} of the particles")
 
 
 if __name__ == "__main__":
