@@ -142,3 +142,69 @@ def test_a_summed_free_run_that_the_shear_takes_past_the_limit_says_why():
     cfg["model"]["density"] = "continuity"
     result = experiment.oscillate(drop, cfg)
     assert result.integrator.time == pytest.approx(0.1)
+
+
+def _relaxation_rates(drop, tau, **kw):
+    """drho/dt with and without the interface relaxation, the normalised sum of the positions, and
+    the drop's distances from its centre."""
+    on = vdwdrop.Integrator(drop.copy(), interface_relaxation=tau, **kw).derivatives()[1]
+    off = vdwdrop.Integrator(drop.copy(), **kw).derivatives()[1]
+    summed = drop.copy()
+    vdwdrop.Integrator(summed, density="normalised_summation", **kw)
+    r = np.linalg.norm(drop.positions - drop.positions.mean(axis=0), axis=1)
+    return np.asarray(on) - np.asarray(off), np.asarray(summed.density) - np.asarray(drop.density), r
+
+
+@pytest.mark.parametrize("kgc", [False, True])
+def test_interface_relaxation_moves_the_interface_density_to_the_positions_and_leaves_the_bulk(kgc):
+    # A 24 x 24 lattice at the uniform density m / d0^2: its edge's continuity density is above the
+    # normalised sum of its positions. The relaxation's rate is (rho^N - rho) / tau where the
+    # cohesive pull is strong (the edge: weight 1), and zero at the centre, where the lattice's
+    # cohesive sums cancel by symmetry.
+    d = vdwdrop.Drop.lattice(24, 24, spacing=0.75, temperature=0.2)
+    d.density[:] = 1 / 0.75**2
+    extra, gap, r = _relaxation_rates(d, 2.0, kgc=kgc)
+    edge = r > r.max() - 0.8
+    assert gap[edge].max() < -0.2  # the edge's summed density is far below the uniform one
+    np.testing.assert_allclose(extra[edge], gap[edge] / 2.0, rtol=1e-12, atol=1e-14)
+    centre = r < 2.0
+    assert np.abs(extra[centre]).max() < 1e-10 * np.abs(gap[edge]).max()
+
+
+def test_interface_relaxation_removes_the_initial_density_memory_and_conserves():
+    # The same lattice started from its (unset) normalised sum and from the uniform m / d0^2 and
+    # condensed under the thermostat: the continuity density alone keeps the start's difference in
+    # the interface; relaxed, the two drops' interface densities agree. Momentum stays zero and a
+    # free run's energy is conserved: the relaxation changes pressures, not the energy.
+    def interface_gap(**kw):
+        a = vdwdrop.Drop.lattice(14, 14, spacing=0.75, temperature=0.2)
+        b = a.copy()
+        b.density[:] = 1 / 0.75**2
+        for d in (a, b):
+            vdwdrop.Integrator(d, thermostat=0.2, damping=1.0, **kw).run(1000)
+        r = np.linalg.norm(a.positions - a.positions.mean(axis=0), axis=1)
+        outer = r > np.percentile(r, 70)
+        return np.abs(a.density - b.density)[outer].mean()
+
+    kept, relaxed = interface_gap(), interface_gap(interface_relaxation=0.5)
+    assert kept > 0.05
+    assert relaxed < 0.1 * kept
+    d = vdwdrop.Drop.lattice(14, 14, spacing=0.75, temperature=0.2)
+    d.density[:] = 1 / 0.75**2
+    d.deform(1.5)
+    integ = vdwdrop.Integrator(d, kgc=True, interface_relaxation=0.5)
+    e0 = integ.energy()["total"]
+    integ.run(600)
+    assert integ.energy()["kinetic"] > 1.0  # the lattice collapses: the relaxation is at work
+    assert np.abs(integ.momentum()).max() < 1e-10
+    assert abs(integ.energy()["total"] / e0 - 1) < 1e-5
+
+
+def test_interface_relaxation_is_refused_where_it_has_no_meaning():
+    d = vdwdrop.Drop.lattice(6, 6)
+    with pytest.raises(ValueError, match="interface_relaxation.*>= dt"):
+        vdwdrop.Integrator(d, interface_relaxation=0.001)
+    with pytest.raises(ValueError, match="interface_relaxation.*density 'normalised_summation'"):
+        vdwdrop.Integrator(d, interface_relaxation=1.0, density="normalised_summation")
+    with pytest.raises(ValueError, match="interface_acceleration"):
+        vdwdrop.Integrator(d, interface_relaxation=1.0, interface_acceleration=0.0)

@@ -136,7 +136,7 @@ def test_kgc_cohesive_needs_the_cohesive_force_every_step(drop_factory):
 
 
 @pytest.mark.parametrize("kw", [{}, {"kgc": True, "density": "normalised_summation"}, {"kgc": True, "kgc_cohesive": True},
-                                {"kgc": True, "kgc_form": "mean"}])
+                                {"kgc": True, "kgc_form": "mean"}, {"kgc": True, "interface_relaxation": 1.0}])
 def test_bitwise_identical_for_one_two_and_three_threads(drop_factory, kw):
     # Three threads split the rows and chunks at other places than one or two (on any core count).
     results = []

@@ -54,6 +54,8 @@ py::dict parameters_dict(const Parameters& p)
     d["shepard_full"] = p.shepard_full;
     d["delta"] = p.delta;
     d["delta_sound_speed"] = p.delta_sound_speed;
+    d["interface_relaxation"] = p.interface_relaxation;
+    d["interface_acceleration"] = p.interface_acceleration;
     d["thermostat"] = p.thermostat_on ? py::object(py::float_(p.thermostat)) : py::object(py::none());
     d["damping"] = p.damping;
     d["scheme"] = p.scheme;
@@ -115,6 +117,11 @@ shepard_every : Shepard density filter period in steps, 0 = off (0; continuity o
 shepard_none, shepard_full : Shepard blend by the kernel's volume sum s_i: none for
     s_i <= shepard_none, full for s_i >= shepard_full (both 0: filter everywhere)
 delta, delta_sound_speed : δ-SPH density diffusion δ h c0 (δ = 0: off; c0 = 12; continuity only)
+interface_relaxation : relaxation time τ >= dt, or 0 (off; continuity only): dρ_i/dt gains
+    w_i (ρ^N_i − ρ_i)/τ, ρ^N the normalised summation density of the positions,
+    w_i = min(1, |a^coh_i| / interface_acceleration) with a^coh_i the cohesive acceleration
+    (zero in the bulk, inwards within 2H of the surface) (0)
+interface_acceleration : |a^coh| > 0 at which that weight reaches 1 (0.04)
 thermostat : None or a temperature > 0 held after every step (equilibration)
 damping : velocity damping rate >= 0, u ← u exp(−damping dt) each step (equilibration)
 scheme : "leapfrog" (kick-drift-kick) or "predictor_corrector" (Heun, two evaluations a step)
@@ -139,7 +146,8 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
                          std::optional<Real> thermostat, Real damping, const std::string& scheme,
                          Real heat_regulariser, Real kgc_none, Real kgc_full, Real skin, int cohesive_every, std::optional<Real> short_skin,
                          const std::string& density, const std::string& work, Real shepard_none, Real shepard_full, Real delta, Real delta_sound_speed,
-                         bool kgc_cohesive, const std::string& kgc_form) {
+                         bool kgc_cohesive, const std::string& kgc_form, Real interface_relaxation,
+                         Real interface_acceleration) {
                  Parameters p;
                  p.dt = dt;
                  p.kernel = kernel;
@@ -172,6 +180,8 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
                  p.delta_sound_speed = delta_sound_speed;
                  p.kgc_cohesive = kgc_cohesive;
                  p.kgc_form = kgc_form;
+                 p.interface_relaxation = interface_relaxation;
+                 p.interface_acceleration = interface_acceleration;
                  return new Integrator(drop, p);
              }),
              // Every default is Parameters' own (one table: config.py reads them from default_parameters()).
@@ -184,7 +194,9 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
              "cohesive_every"_a = defaults.cohesive_every, "short_skin"_a = py::none(), "density"_a = defaults.density, "work"_a = defaults.work,
              "shepard_none"_a = defaults.shepard_none, "shepard_full"_a = defaults.shepard_full,
              "delta"_a = defaults.delta, "delta_sound_speed"_a = defaults.delta_sound_speed,
-             "kgc_cohesive"_a = defaults.kgc_cohesive, "kgc_form"_a = defaults.kgc_form, py::keep_alive<1, 2>())
+             "kgc_cohesive"_a = defaults.kgc_cohesive, "kgc_form"_a = defaults.kgc_form,
+             "interface_relaxation"_a = defaults.interface_relaxation,
+             "interface_acceleration"_a = defaults.interface_acceleration, py::keep_alive<1, 2>())
         .def("run", &Integrator::run, "steps"_a, py::call_guard<py::gil_scoped_release>(), R"pbdoc(
 Advance ``steps`` steps (releases the GIL). On a numerical failure raises NumericalError naming
 the step, the particle and the quantity; the drop is left at the last good step.

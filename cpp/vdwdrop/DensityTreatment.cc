@@ -34,31 +34,54 @@ void Integrator::shepard_filter()
     }
 }
 
-void Integrator::sum_density(bool normalised)
+void Integrator::summed_density(VectorX& raw, std::vector<Real>& volume, VectorX* normalised)
 {
-    // rho_i = sum_j m_j W_ij (self included); normalised: rho_i / s_i with
-    // s_i = sum_j (m_j / rho_j) W_ij over those sums, the kernel's volume sum (1 with full support;
+    // raw_i = sum_j m_j W_ij (self included) and V_i = m_i / raw_i; normalised: raw_i / s_i with
+    // s_i = sum_j V_j W_ij over those sums, the kernel's volume sum (1 with full support;
     // physics.md section 4).
     const Index n = m_drop.size();
     const VectorX& m = m_drop.mass();
-    VectorX& rho = m_drop.density();
     const Real w0 = m_kernel.w(0);
-    m_V.resize(static_cast<std::size_t>(n));
+    raw.resize(n);
+    volume.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         Real s = m[i] * w0;
         for (std::size_t q = short_first(i), e = short_end(i); q < e; q += kLanes) s += m[m_short_j[q]] * m_short_w[q];
-        rho[i] = s;
-        m_V[static_cast<std::size_t>(i)] = m[i] / s;
+        raw[i] = s;
+        volume[static_cast<std::size_t>(i)] = m[i] / s;
     }
     if (!normalised) return;
-    // rho_i / s_i, with rho_i = m_i / V_i recomputed rather than kept, would round differently.
-    m_raw_density = rho;
+    normalised->resize(n);
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
-        Real s = m_V[static_cast<std::size_t>(i)] * w0;
-        for (std::size_t q = short_first(i), e = short_end(i); q < e; q += kLanes) s += m_V[static_cast<std::size_t>(m_short_j[q])] * m_short_w[q];
-        rho[i] = m_raw_density[i] / s;
+        Real s = volume[static_cast<std::size_t>(i)] * w0;
+        for (std::size_t q = short_first(i), e = short_end(i); q < e; q += kLanes) s += volume[static_cast<std::size_t>(m_short_j[q])] * m_short_w[q];
+        (*normalised)[i] = raw[i] / s;
+    }
+}
+
+void Integrator::sum_density(bool normalised)
+{
+    if (normalised)
+        summed_density(m_raw_density, m_V, &m_drop.density());
+    else
+        summed_density(m_drop.density(), m_V, nullptr);
+}
+
+void Integrator::add_interface_relaxation()
+{
+    // drho_i/dt += w_i (rho^N_i - rho_i) / tau with w_i = min(1, |a^coh_i| / a_full): the
+    // interface's continuity density relaxes to the normalised sum of its positions (physics.md
+    // section 4). The pair data are those of this evaluation's positions.
+    summed_density(m_raw_density, m_relax_volume, &m_relax_target);
+    const VectorX& rho = m_drop.density();
+    const Real inv_tau = 1 / m_p.interface_relaxation, inv_a = 1 / m_p.interface_acceleration;
+    const Index n = m_drop.size();
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        const Real w = std::min(Real(1), m_acoh.row(i).norm() * inv_a);
+        m_d.density_rate[i] += w * (m_relax_target[i] - rho[i]) * inv_tau;
     }
 }
 

@@ -175,9 +175,10 @@ void Integrator::evaluate(Index at_step, Filter filter, Weights keep)
     // Without a Shepard filter or a summed density in between, the density rows are fused into
     // the pair pass.
     const bool summed = m_p.summation_density();
+    const bool relax = m_p.interface_relaxation > 0;
     if (!shepard && !summed) check_state("in the derivative evaluation");
     // The corrected cohesive force (kgc_cohesive) needs the final densities: it comes after them.
-    pair_pass({sample && !m_p.kgc_cohesive, weights || shepard || summed, !shepard && !summed});
+    pair_pass({sample && !m_p.kgc_cohesive, weights || shepard || summed || relax, !shepard && !summed});
     if (every > 1) schedule_cohesive(sample, at_step);
     m_times.pairs += clock.lap();
     if (summed || shepard) {
@@ -194,6 +195,7 @@ void Integrator::evaluate(Index at_step, Filter filter, Weights keep)
         m_times.pairs += clock.lap();
     }
     force_pass();
+    if (relax) add_interface_relaxation();
     m_times.force += clock.lap();
     m_have_d = true;
 }

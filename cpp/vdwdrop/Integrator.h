@@ -208,6 +208,12 @@ private:
     //! The summation density rho_i = sum_j m_j W_ij from the pair data (normalised: divided by
     //! the kernel's volume sum over those densities).
     void sum_density(bool normalised);
+    //! raw_i = sum_j m_j W_ij and V_i = m_i / raw_i from the pair data, and where asked their
+    //! normalised density raw_i / sum_j V_j W_ij.
+    void summed_density(VectorX& raw, std::vector<Real>& volume, VectorX* normalised);
+    //! The interface relaxation's term of drho/dt (Parameters::interface_relaxation), after the
+    //! force pass.
+    void add_interface_relaxation();
     void density_pass();
     //! V_j = m_j / rho_j, once per particle for the density rows.
     void compute_volumes();
@@ -311,6 +317,8 @@ private:
         return m_force_record_storage.data() + (64 - address % 64) % 64 / sizeof(Real);
     }
     VectorX m_raw_density; //!< plain sums of the normalised summation density (scratch)
+    VectorX m_relax_target;            //!< rho^N of the interface relaxation (scratch)
+    std::vector<Real> m_relax_volume;  //!< its m_i / raw_i (scratch)
     Derivatives m_d;
     RowMatrixX2 m_half_u; //!< leapfrog half-step fields
     VectorX m_half_rho, m_half_T;

@@ -57,6 +57,14 @@ struct Parameters {
     //! delta h c0 sum_j 2 (rho_j - rho_i) (x_ji . grad_i W_ij) / (r^2 + eps h^2) V_j (0 = off).
     Real delta = 0.0;
     Real delta_sound_speed = 12.0; //!< c0 of the density diffusion
+    //! Interface relaxation, continuity only: drho_i/dt gains w_i (rho^N_i - rho_i) / tau with
+    //! tau = interface_relaxation (0 = off), rho^N the normalised summation density of the
+    //! positions and w_i = min(1, |a^coh_i| / interface_acceleration), a^coh_i the cohesive
+    //! acceleration, which vanishes in the bulk by symmetry and points inwards within 2H of the
+    //! surface. The interface's density then follows its positions; the bulk keeps the continuity
+    //! equation (physics.md section 4).
+    Real interface_relaxation = 0.0;
+    Real interface_acceleration = 0.04; //!< |a^coh| at which the interface weight reaches 1
     //! Pairing of the thermal energy's work term with the pair force: "own" (particle i's stress
     //! only, the first law with the continuity rate; a particle's pressure work then scales with
     //! its own pressure, so it cannot cool below zero on its neighbours' account) or "symmetric"

@@ -61,12 +61,14 @@ def equilibration_dt(cfg) -> float:
 def equilibration_model(cfg) -> dict:
     """The [model] section as the equilibration runs it: equilibrate.density, and equilibrate.dt,
     equilibrate.shepard_every and equilibrate.cohesive_every in place of the model's values where
-    they are set."""
+    they are set; the corrections of an evolved density (delta, interface_relaxation) only where
+    equilibrate.density is continuity."""
     eq, model = cfg["equilibrate"], cfg["model"]
     as_model = model["shepard_every"] if eq["density"] == "continuity" else 0
     return dict(model, dt=equilibration_dt(cfg), density=eq["density"],
                 shepard_every=as_model if eq["shepard_every"] < 0 else eq["shepard_every"],
                 delta=model["delta"] if eq["density"] == "continuity" else 0.0,
+                interface_relaxation=model["interface_relaxation"] if eq["density"] == "continuity" else 0.0,
                 cohesive_every=eq["cohesive_every"] or model["cohesive_every"])
 
 
@@ -79,6 +81,9 @@ def equilibrium_key(cfg) -> str:
         del model["cohesive_every"]  # the exact default: keys of drops cached before the option stay valid
     if model.get("kgc_cohesive") is False:
         del model["kgc_cohesive"]  # likewise
+    if not model.get("interface_relaxation"):
+        model.pop("interface_relaxation", None)  # likewise, and its weight's scale with it
+        model.pop("interface_acceleration", None)
     if not eq["kgc"]:
         model.pop("kgc_form", None)  # no part in a drop condensed without KGC: such keys stay as they were
     blob = json.dumps({"model": model, "drop": cfg["drop"], "equilibrate": eq, "version": __version__},
