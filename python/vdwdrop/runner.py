@@ -144,10 +144,11 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
                      f"liquid's (at the default h/d0 = 1.8, 30-63 % above the exact normal mode's; docs/validation.md, "
                      f"\"Damping of the small-amplitude oscillation\"): take the damping as an upper estimate, or run KGC "
                      f"with the summed density (docs/validation.md, \"KGC with the summed density\")")
-    if model.get("kgc") and model.get("density", "continuity") == "continuity":
+    if (model.get("kgc") and model.get("density", "continuity") == "continuity"
+            and not model.get("interface_relaxation")):
         lines.append("note: with KGC and the continuity density a motion grows beneath the surface and warms the "
-                     "drop, at rest too (docs/validation.md, \"The paper's drop\"); for small oscillations "
-                     "KGC with model.density = \"normalised_summation\" has none")
+                     "drop, at rest too (docs/validation.md, \"The paper's drop\"); model.interface_relaxation "
+                     "removes it")
     if not res.get("fit_ok", True):
         lines.append(f"fit: {res.get('fit_error')}")
     if wall is not None:
