@@ -200,11 +200,14 @@ def test_interface_relaxation_removes_the_initial_density_memory_and_conserves()
     assert abs(integ.energy()["total"] / e0 - 1) < 1e-5
 
 
-def test_interface_relaxation_is_refused_where_it_has_no_meaning():
+def test_interface_relaxation_refuses_bad_values_and_leaves_a_summed_density_alone():
     d = vdwdrop.Drop.lattice(6, 6)
     with pytest.raises(ValueError, match="interface_relaxation.*>= dt"):
         vdwdrop.Integrator(d, interface_relaxation=0.001)
-    with pytest.raises(ValueError, match="interface_relaxation.*density 'normalised_summation'"):
-        vdwdrop.Integrator(d, interface_relaxation=1.0, density="normalised_summation")
+    # a summed density is the positions' own: the relaxation has nothing to do there
+    a, b = d.copy(), d.copy()
+    vdwdrop.Integrator(a, interface_relaxation=1.0, density="normalised_summation").run(20)
+    vdwdrop.Integrator(b, interface_relaxation=0.0, density="normalised_summation").run(20)
+    assert np.array_equal(a.positions, b.positions)
     with pytest.raises(ValueError, match="interface_acceleration"):
         vdwdrop.Integrator(d, interface_relaxation=1.0, interface_acceleration=0.0)

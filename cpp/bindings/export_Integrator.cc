@@ -117,7 +117,7 @@ shepard_every : Shepard density filter period in steps, 0 = off (0; continuity o
 shepard_none, shepard_full : Shepard blend by the kernel's volume sum s_i: none for
     s_i <= shepard_none, full for s_i >= shepard_full (both 0: filter everywhere)
 delta, delta_sound_speed : δ-SPH density diffusion δ h c0 (δ = 0: off; c0 = 12; continuity only)
-interface_relaxation : relaxation time τ >= dt, or 0 (off; continuity only): dρ_i/dt gains
+interface_relaxation : relaxation time τ >= dt, or 0 (off; a summed density has none): dρ_i/dt gains
     w_i (ρ^N_i − ρ_i)/τ, ρ^N the normalised summation density of the positions,
     w_i = min(1, |a^coh_i| / interface_acceleration) with a^coh_i the cohesive acceleration
     (zero in the bulk, inwards within 2H of the surface) (0)

@@ -175,7 +175,7 @@ void Integrator::evaluate(Index at_step, Filter filter, Weights keep)
     // Without a Shepard filter or a summed density in between, the density rows are fused into
     // the pair pass.
     const bool summed = m_p.summation_density();
-    const bool relax = m_p.interface_relaxation > 0;
+    const bool relax = m_p.relaxes_interface();
     if (!shepard && !summed) check_state("in the derivative evaluation");
     // The corrected cohesive force (kgc_cohesive) needs the final densities: it comes after them.
     pair_pass({sample && !m_p.kgc_cohesive, weights || shepard || summed || relax, !shepard && !summed});

@@ -81,12 +81,6 @@ void Parameters::validate() const
         throw std::invalid_argument(msg.str());
     }
     positive("interface_acceleration", interface_acceleration);
-    if (summation_density() && interface_relaxation > 0) {
-        std::ostringstream msg;
-        msg << "parameter 'interface_relaxation' = " << interface_relaxation << " is not allowed with density '"
-            << density << "'; it relaxes an evolved density and must be 0 unless density is 'continuity'";
-        throw std::invalid_argument(msg.str());
-    }
     if (thermostat_on) positive("thermostat", thermostat);
     non_negative("damping", damping);
     if (scheme != "leapfrog" && scheme != "predictor_corrector")

@@ -57,7 +57,8 @@ struct Parameters {
     //! delta h c0 sum_j 2 (rho_j - rho_i) (x_ji . grad_i W_ij) / (r^2 + eps h^2) V_j (0 = off).
     Real delta = 0.0;
     Real delta_sound_speed = 12.0; //!< c0 of the density diffusion
-    //! Interface relaxation, continuity only: drho_i/dt gains w_i (rho^N_i - rho_i) / tau with
+    //! Interface relaxation of the continuity density (a summed density, the positions' own, has
+    //! none): drho_i/dt gains w_i (rho^N_i - rho_i) / tau with
     //! tau = interface_relaxation (0 = off), rho^N the normalised summation density of the
     //! positions and w_i = min(1, |a^coh_i| / interface_acceleration), a^coh_i the cohesive
     //! acceleration, which vanishes in the bulk by symmetry and points inwards within 2H of the
@@ -91,6 +92,8 @@ struct Parameters {
     Real heat_capacity() const noexcept { return 0.5 * xi * k; }
     //! Is the density a function of the positions (a summation treatment)?
     bool summation_density() const noexcept { return density != "continuity"; }
+    //! Does the interface relaxation act (on a continuity density)?
+    bool relaxes_interface() const noexcept { return interface_relaxation > 0 && !summation_density(); }
     //! Is a summed density normalised? (An unset continuity density starts normalised too.)
     bool normalised_density() const noexcept { return density != "summation"; }
     //! The short list's skin in use.

@@ -87,7 +87,7 @@ OPTIONS: list[Option] = [
     Option("model.shepard_full", float, _MODEL["shepard_full"], "-", "Shepard blend: full filter where the kernel's volume sum is above this.", "> shepard_none, or 0", _nonneg),
     Option("model.delta", float, _MODEL["delta"], "-", "delta-SPH density diffusion coefficient (Molteni & Colagrossi; 0 = off; density = continuity only).", ">= 0", _nonneg),
     Option("model.delta_sound_speed", float, _MODEL["delta_sound_speed"], "velocity", "Sound speed c0 of the density diffusion delta h c0.", "> 0", _pos),
-    Option("model.interface_relaxation", float, _MODEL["interface_relaxation"], "time", "Interface relaxation time tau (0 = off; density = continuity only): drho_i/dt gains w_i (rho^N_i - rho_i) / tau, rho^N the normalised summation density of the positions, w_i = min(1, |a_coh_i| / model.interface_acceleration) with the cohesive acceleration a_coh, zero in the bulk: the interface's density follows its positions, the bulk's keeps the continuity equation (docs/physics.md section 4).", "0 or >= model.dt", _nonneg),
+    Option("model.interface_relaxation", float, _MODEL["interface_relaxation"], "time", "Interface relaxation time tau of the continuity density (0 = off; a summed density, the positions' own, has none): drho_i/dt gains w_i (rho^N_i - rho_i) / tau, rho^N the normalised summation density of the positions, w_i = min(1, |a_coh_i| / model.interface_acceleration) with the cohesive acceleration a_coh, zero in the bulk: the interface's density follows its positions, the bulk's keeps the continuity equation (docs/physics.md section 4).", "0 or >= model.dt", _nonneg),
     Option("model.interface_acceleration", float, _MODEL["interface_acceleration"], "length / time^2", "Cohesive acceleration at which the interface relaxation's weight reaches 1 (about 0.001 in a resting drop's bulk, 1-2 at its surface).", "> 0", _pos),
     Option("model.scheme", str, _MODEL["scheme"], "-", "Time integration scheme.", choices=("leapfrog", "predictor_corrector")),
     Option("model.dt", float, _MODEL["dt"], "time", "Time step.", "> 0, below the stability limits", _pos),
@@ -203,17 +203,15 @@ def validate_config(cfg: dict) -> dict:
         raise ConfigError("'model.kgc_none' must be smaller than 'model.kgc_full'")
     eq_shepard = out["equilibrate"]["shepard_every"]
     for phase, density, checks in (
-            ("model.density", m["density"], (("model.shepard_every", m["shepard_every"]), ("model.delta", m["delta"]),
-                                             ("model.interface_relaxation", m["interface_relaxation"]))),
+            ("model.density", m["density"], (("model.shepard_every", m["shepard_every"]), ("model.delta", m["delta"]))),
             ("equilibrate.density", out["equilibrate"]["density"],
              (("equilibrate.shepard_every", eq_shepard),))):
         if density == "continuity":
             continue
         for key, v in checks:
             if v > 0:
-                raise ConfigError(f"'{key}' = {v} is not allowed with {phase} = {density!r}; the Shepard filter, "
-                                  f"density diffusion and interface relaxation correct an evolved density "
-                                  f"(set {phase} = 'continuity')")
+                raise ConfigError(f"'{key}' = {v} is not allowed with {phase} = {density!r}; the Shepard filter "
+                                  f"and density diffusion correct an evolved density (set {phase} = 'continuity')")
     if 0 < m["interface_relaxation"] < m["dt"]:
         raise ConfigError(f"'model.interface_relaxation' = {m['interface_relaxation']} is not allowed; it must be 0 (off) "
                           f"or a relaxation time >= model.dt = {m['dt']}")
