@@ -86,7 +86,15 @@ def reference(d, p, kernel, cohesive_kernel):
     )
     # cohesive du_i/dt = 2 a sum_j m_j grad_i W^H_ij
     _, _, gh = _gradients(cohesive_kernel, x)
-    acc = acc + 2 * p["alpha"] * np.einsum("j,ija->ia", m, gh)
+    acoh = 2 * p["alpha"] * np.einsum("j,ija->ia", m, gh)
+    acc = acc + acoh
+    if p["interface_relaxation"] > 0 and p["density"] == "continuity":
+        # drho_i/dt += w_i (rho^N_i - rho_i) / tau, w_i = min(1, |a^coh_i| / a_full)
+        W = kernel.w(r.ravel()).reshape(r.shape)
+        raw = W @ m
+        target = raw / (W @ (m / raw))
+        w = np.minimum(1.0, np.linalg.norm(acoh, axis=1) / p["interface_acceleration"])
+        drho = drho + w * (target - rho) / p["interface_relaxation"]
     dT = (work + heat) / (0.5 * p["xi"] * p["k"])
     return acc, drho, dT, J, L
 
@@ -96,6 +104,7 @@ def reference(d, p, kernel, cohesive_kernel):
     [
         (13, 11, {"kgc": True}, True),  # 143 particles: the last lane chunk is partial
         (13, 11, {"kgc": True, "kgc_form": "mean"}, True),
+        (13, 11, {"kgc": True, "interface_relaxation": 0.5, "interface_acceleration": 0.3}, True),
         (9, 7, {}, False),
         (10, 10, {"kernel": "cubic", "kgc": True, "work": "symmetric"}, False),
         (10, 10, {"kernel": "cubic", "kgc": True, "kgc_form": "mean", "work": "symmetric"}, False),
