@@ -137,17 +137,22 @@ def test_kgc_cohesive_refuses_multiple_time_stepping_at_load(key):
 def test_kgc_form_shapes_the_equilibrium_key_only_when_the_drop_condenses_with_kgc():
     from vdwdrop.experiment import equilibrium_key
 
-    base = config.load_config(None, [])
-    assert equilibrium_key(config.load_config(None, ["model.kgc_form=\"mean\""])) == equilibrium_key(base)
+    base = config.load_config(None, ["equilibrate.kgc=false"])
+    mean = config.load_config(None, ["equilibrate.kgc=false", "model.kgc_form=\"mean\""])
+    assert equilibrium_key(mean) == equilibrium_key(base)
     held = config.load_config(None, ["equilibrate.kgc=true"])
     held_mean = config.load_config(None, ["equilibrate.kgc=true", "model.kgc_form=\"mean\""])
     assert equilibrium_key(held) != equilibrium_key(held_mean)
 
 
-def test_a_checkpoint_from_before_kgc_form_resumes_in_the_mean_form():
+def test_a_checkpoint_from_before_kgc_form_or_interface_relaxation_resumes_as_it_ran():
     from vdwdrop.runner import checkpoint_config
 
     old = {"model": {"kgc": True}}
     assert config.validate_config(checkpoint_config(old))["model"]["kgc_form"] == "mean"
     assert config.validate_config(checkpoint_config({"model": {"kgc": False}}))["model"]["kgc_form"] == "variational"
     assert checkpoint_config({"model": {"kgc": True, "kgc_form": "variational"}})["model"]["kgc_form"] == "variational"
+    # one from before the interface relaxation ran without it
+    assert config.validate_config(checkpoint_config(old))["model"]["interface_relaxation"] == 0.0
+    relaxed = {"model": {"kgc": True, "interface_relaxation": 2.0}}
+    assert checkpoint_config(relaxed)["model"]["interface_relaxation"] == 2.0

@@ -34,10 +34,10 @@ def test_held_drop_surface_tension_is_steady_and_the_paper_filter_is_not():
     # 20 x 20 (R = 8.2): the normalised summation density keeps sigma = P R within 1 % between
     # t = 60 and 120; the paper-style Shepard filter on every particle inflates the surface and
     # lowers it by more than 5 % over the same interval (docs/validation.md measures both at N = 900).
-    steady = _held(20, (60, 120), density="normalised_summation")
+    steady = _held(20, (60, 120), density="normalised_summation", kgc=False)
     assert abs(steady[1] / steady[0] - 1) < 0.01
     assert 3.0 < steady[1] < 4.0
-    filtered = _held(20, (60, 120), density="continuity", shepard_every=20)
+    filtered = _held(20, (60, 120), density="continuity", shepard_every=20, kgc=False, interface_relaxation=0.0)
     assert filtered[1] / filtered[0] - 1 < -0.05
 
 
@@ -56,7 +56,7 @@ def test_summed_density_forgets_the_initial_field(density):
     e = c.copy()
     e.density[:] = 1 / 0.75**2
     for d in (c, e):
-        vdwdrop.Integrator(d, thermostat=0.2, damping=1.0, density="continuity").run(300)
+        vdwdrop.Integrator(d, thermostat=0.2, damping=1.0, density="continuity", interface_relaxation=0.0).run(300)
     assert np.abs(c.density - e.density).max() > 1e-3
 
 
@@ -120,9 +120,10 @@ def test_plain_continuity_density_keeps_its_offset_from_the_summed_density():
     # density differs from the plain sum by what it started with, up to the time step's error
     # (measured 6.6e-6 and 1.6e-6 at dt = 0.005 and 0.0025). KGC's corrected rate is not such a
     # derivative: its density drifts from the arrangement by 4.6e-2 at either dt (docs/validation.md).
-    coarse, fine = _continuity_offset_change(0.005), _continuity_offset_change(0.0025)
+    plain = {"kgc": False, "interface_relaxation": 0.0}
+    coarse, fine = _continuity_offset_change(0.005, **plain), _continuity_offset_change(0.0025, **plain)
     assert coarse < 6.6e-5 and coarse / fine > 3.0
-    assert _continuity_offset_change(0.0025, kgc=True) > 1e-3
+    assert _continuity_offset_change(0.0025, kgc=True, interface_relaxation=0.0) > 1e-3
 
 
 def test_a_summed_free_run_that_the_shear_takes_past_the_limit_says_why():
@@ -148,7 +149,7 @@ def _relaxation_rates(drop, tau, **kw):
     """drho/dt with and without the interface relaxation, the normalised sum of the positions, and
     the drop's distances from its centre."""
     on = vdwdrop.Integrator(drop.copy(), interface_relaxation=tau, **kw).derivatives()[1]
-    off = vdwdrop.Integrator(drop.copy(), **kw).derivatives()[1]
+    off = vdwdrop.Integrator(drop.copy(), interface_relaxation=0.0, **kw).derivatives()[1]
     summed = drop.copy()
     vdwdrop.Integrator(summed, density="normalised_summation", **kw)
     r = np.linalg.norm(drop.positions - drop.positions.mean(axis=0), axis=1)
@@ -186,7 +187,7 @@ def test_interface_relaxation_removes_the_initial_density_memory_and_conserves()
         outer = r > np.percentile(r, 70)
         return np.abs(a.density - b.density)[outer].mean()
 
-    kept, relaxed = interface_gap(), interface_gap(interface_relaxation=0.5)
+    kept, relaxed = interface_gap(interface_relaxation=0.0), interface_gap(interface_relaxation=0.5)
     assert kept > 0.05
     assert relaxed < 0.1 * kept
     d = vdwdrop.Drop.lattice(14, 14, spacing=0.75, temperature=0.2)

@@ -100,7 +100,7 @@ def test_full_kgc_leaves_an_area_keeping_shear_without_shear_stress(drop_factory
     d = drop_factory(40, jitter=jitter, seed=3)
     d.density = np.full(len(d), 1 / 0.75**2)
     inside = np.linalg.norm(d.positions - d.positions.mean(axis=0), axis=1) < 4.0
-    plain = _interior_anisotropy_change(d, {}, inside, 1.1)
+    plain = _interior_anisotropy_change(d, {"kgc": False}, inside, 1.1)
     short_only = _interior_anisotropy_change(d, {"kgc": True}, inside, 1.1)
     full = _interior_anisotropy_change(d, {"kgc": True, "kgc_cohesive": True}, inside, 1.1)
     assert plain > 0.5

@@ -182,11 +182,14 @@ def load_initial_drop(path):
 
 def checkpoint_config(config: dict) -> dict:
     """A checkpoint's configuration as it ran: one written before model.kgc_form existed ran KGC in
-    the mean form, so a resumed run keeps it (and its bits)."""
+    the mean form, and one written before model.interface_relaxation existed ran without it, so a
+    resumed run keeps them (and its bits)."""
     model = config.get("model", {})
     if model.get("kgc") and "kgc_form" not in model:
-        config = dict(config, model=dict(model, kgc_form="mean"))
-    return config
+        model = dict(model, kgc_form="mean")
+    if model and "interface_relaxation" not in model:
+        model = dict(model, interface_relaxation=0.0)
+    return dict(config, model=model) if model else config
 
 
 def run_experiment(cfg, outdir, *, progress=True, log=print, stop=None, resume=False, initial=None) -> dict:
