@@ -41,6 +41,7 @@ struct Options {
     int cohesive_every = 1;        // multiple time stepping of the cohesive force
     std::optional<Real> short_skin; // skin of the short Verlet list (unset: the default)
     std::string index_order = "radius"; // particle indices of the disc: by radius, or row by row
+    std::string scheme = "default";     // the timed steps' scheme: the defaults, or the plain sums
 };
 
 [[noreturn]] void usage(int code)
@@ -48,11 +49,13 @@ struct Options {
     std::printf(
         "usage: vdwdrop-bench [--particles N] [--threads N] [--steps K] [--repetitions R] [--kernel NAME]\n"
         "                     [--skin S] [--short-skin S] [--cohesive-every K] [--index-order radius|rows]\n"
+        "                     [--scheme default|plain]\n"
         "                     [--output RUN.h5 [--aspect-ratio L] [--sample-every S] [--frame-every F]]\n"
         "Times neighbour build, density summation (h and H), a bare distance+dW/dr sweep and K full\n"
         "integrator steps of an N-particle lattice disc at the liquid density; prints one JSON line.\n"
         "The disc's particles are indexed by distance from its centre (radius, the default) or row by\n"
-        "row, as Drop.lattice indexes a real drop (rows).\n"
+        "row, as Drop.lattice indexes a real drop (rows). --scheme plain times the steps without KGC\n"
+        "and without the interface relaxation (the default: both on).\n"
         "With --output, also shears the disc to aspect ratio L, runs K steps and writes the run file\n"
         "(schema vdwdrop-run/1, as `vdwdrop run` writes) with samples every S and frames every F steps.\n");
     std::exit(code);
@@ -100,6 +103,13 @@ Options parse(int argc, char** argv)
             o.index_order = v;
             if (o.index_order != "radius" && o.index_order != "rows") {
                 std::fprintf(stderr, "vdwdrop-bench: --index-order needs radius or rows, got '%s'\n", v);
+                std::exit(2);
+            }
+        }
+        else if (f == "--scheme") {
+            o.scheme = v;
+            if (o.scheme != "default" && o.scheme != "plain") {
+                std::fprintf(stderr, "vdwdrop-bench: --scheme needs default or plain, got '%s'\n", v);
                 std::exit(2);
             }
         }
@@ -195,11 +205,13 @@ void write_run(const Options& o, Drop drop, Real density)
     std::snprintf(json, sizeof json,
                   "{\"model\": {\"kernel\": \"%s\", \"h\": %.17g, \"H\": %.17g, \"alpha\": %.17g, \"beta\": %.17g, "
                   "\"k\": %.17g, \"xi\": %.17g, \"kappa\": %.17g, \"eta\": %.17g, \"zeta\": %.17g, \"kgc\": %s, "
-                  "\"density\": \"%s\", \"work\": \"%s\", \"shepard_every\": %d, \"delta\": %.17g, \"dt\": %.17g}, "
+                  "\"density\": \"%s\", \"work\": \"%s\", \"shepard_every\": %d, \"delta\": %.17g, "
+                  "\"interface_relaxation\": %.17g, \"interface_acceleration\": %.17g, \"dt\": %.17g}, "
                   "\"drop\": {\"particles\": %lld}, "
                   "\"experiment\": {\"aspect_ratio\": %.17g, \"t_end\": %.17g, \"sample_every\": %lld}}",
                   p.kernel.c_str(), p.h, p.H, p.alpha, p.beta, p.k, p.xi, p.kappa, p.eta, p.zeta, p.kgc ? "true" : "false",
-                  p.density.c_str(), p.work.c_str(), p.shepard_every, p.delta, p.dt,
+                  p.density.c_str(), p.work.c_str(), p.shepard_every, p.delta, p.interface_relaxation,
+                  p.interface_acceleration, p.dt,
                   (long long)n, o.aspect_ratio, double(o.steps) * p.dt, (long long)o.sample_every);
     char toml[2048];
     std::snprintf(toml, sizeof toml,
@@ -320,6 +332,10 @@ int main(int argc, char** argv)
         sp.skin = o.skin;
         sp.cohesive_every = o.cohesive_every;
         sp.short_skin = o.short_skin;
+        if (o.scheme == "plain") {
+            sp.kgc = false;
+            sp.interface_relaxation = 0;
+        }
         Integrator integ(drop, sp);
         integ.run(1); // first evaluation and allocations outside the timing
         integ.reset_phase_times();
@@ -336,7 +352,7 @@ int main(int argc, char** argv)
         const double t_lists = best_of(o.repetitions, [&] { integ.set_verlet_reference(RowMatrixX2(integ.drop().positions())); });
         const BuildInfo b = build_info();
 
-        std::printf("{\"particles\": %lld, \"threads\": %d, \"cohesive_every\": %d, \"repetitions\": %d, \"steps\": %lld, \"kernel\": \"%s\", \"index_order\": \"%s\", "
+        std::printf("{\"particles\": %lld, \"threads\": %d, \"cohesive_every\": %d, \"repetitions\": %d, \"steps\": %lld, \"kernel\": \"%s\", \"index_order\": \"%s\", \"scheme\": \"%s\", "
                     "\"short_pairs\": %lld, \"long_pairs\": %lld, "
                     "\"seconds_neighbour_build\": %.6g, \"seconds_density_short\": %.6g, \"seconds_density_long\": %.6g, "
                     "\"pairs_per_second_density_short\": %.6g, \"pairs_per_second_density_long\": %.6g, "
@@ -347,7 +363,7 @@ int main(int argc, char** argv)
                     "\"seconds_energy\": %.6g, \"seconds_verlet_build\": %.6g, "
                     "\"phase_share\": {\"neighbours\": %.4f, \"pairs_and_cohesive\": %.4f, \"density\": %.4f, \"force\": %.4f, \"integration\": %.4f}, \"list_rebuilds\": %lld, \"short_list_rebuilds\": %lld, "
                     "\"version\": \"%s\", \"compiler\": \"%s\", \"flags\": \"%s\", \"pair_lanes\": \"%s\", \"checksum\": %.6g}\n",
-                    (long long)n, get_num_threads(), o.cohesive_every, o.repetitions, (long long)o.steps, o.kernel.c_str(), o.index_order.c_str(),
+                    (long long)n, get_num_threads(), o.cohesive_every, o.repetitions, (long long)o.steps, o.kernel.c_str(), o.index_order.c_str(), o.scheme.c_str(),
                     (long long)short_pairs, (long long)long_pairs, t_build, t_sum_short, t_sum_long,
                     double(short_pairs) / t_sum_short, double(long_pairs) / t_sum_long, t_bare_short, t_bare_long, floor_step,
                     t_steps, per_step, per_step > 0 ? double(n) / per_step : 0.0,

@@ -25,7 +25,7 @@ void mix(std::uint64_t& h, const double* a, Index n)
 
 int main()
 {
-    const char* names[] = {"default", "kgc", "delta", "symmetric_work", "unequal_masses", "kgc_mean"};
+    const char* names[] = {"default", "plain", "delta", "symmetric_work", "unequal_masses", "kgc_mean"};
     std::printf("{\"pair_lanes\": \"%s\"", build_info().pair_lanes.c_str());
     for (int variant = 0; variant < 6; ++variant) {
         Drop d = Drop::lattice(16, 16, 0.75, 0.2, 1.0);
@@ -35,7 +35,10 @@ int main()
             if (variant == 4) d.mass()[i] = 1.0 + 0.1 * std::sin(double(i));
         }
         Parameters p;
-        p.kgc = variant == 1 || variant == 5;
+        if (variant == 1) { // the uncorrected sums, no interface relaxation
+            p.kgc = false;
+            p.interface_relaxation = 0;
+        }
         if (variant == 5) p.kgc_form = "mean";
         if (variant == 2) p.delta = 0.1;
         if (variant == 3) p.work = "symmetric";

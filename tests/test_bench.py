@@ -23,7 +23,7 @@ def test_bench_prints_one_json_line_with_its_figures():
     lines = out.stdout.strip().splitlines()
     assert len(lines) == 1
     rec = json.loads(lines[0])
-    assert rec["particles"] == 300 and rec["threads"] == 1 and rec["steps"] == 20
+    assert rec["particles"] == 300 and rec["threads"] == 1 and rec["steps"] == 20 and rec["scheme"] == "default"
     for key in ("particle_steps_per_second", "pairs_per_second_short", "pairs_per_second_long",
                 "seconds_neighbour_build", "step_over_bare_floor", "seconds_divider_floor", "seconds_energy",
                 "seconds_verlet_build"):
@@ -35,6 +35,8 @@ def test_bench_prints_one_json_line_with_its_figures():
 def test_bench_rejects_bad_options():
     out = subprocess.run([bench_binary(), "--particles", "0"], capture_output=True, text=True)
     assert out.returncode == 2 and "--particles" in out.stderr
+    out = subprocess.run([bench_binary(), "--scheme", "fast"], capture_output=True, text=True)
+    assert out.returncode == 2 and "--scheme needs default or plain" in out.stderr
 
 
 def test_bench_run_file_opens_with_info_and_analyze(tmp_path, capsys):
@@ -64,9 +66,13 @@ def test_two_core_ceiling_ratios_are_those_of_its_runs():
     assert out.returncode == 0, out.stderr
     row, summary = (json.loads(line) for line in out.stdout.strip().splitlines())
     alone = row["alone_particle_steps_per_second"]
-    assert row["pair_speedup"] == pytest.approx(row["pair_particle_steps_per_second"] / alone, rel=1e-3)
-    assert row["thread_speedup"] == pytest.approx(row["threads_particle_steps_per_second"] / alone, rel=1e-3)
-    assert row["threads_over_pair"] == pytest.approx(row["thread_speedup"] / row["pair_speedup"], rel=1e-3)
+    # Each ratio is printed to 1e-4 (a loaded machine can make one as small as 0.006), so it agrees
+    # with the quotient of the printed figures to that rounding.
+    ratio = {"rel": 1e-3, "abs": 1e-4}
+    assert row["pair_speedup"] == pytest.approx(row["pair_particle_steps_per_second"] / alone, **ratio)
+    assert row["thread_speedup"] == pytest.approx(row["threads_particle_steps_per_second"] / alone, **ratio)
+    quotient = row["thread_speedup"] / row["pair_speedup"]
+    assert row["threads_over_pair"] == pytest.approx(quotient, rel=1e-3, abs=1e-4 * (1 + quotient) / row["pair_speedup"])
     # The CPU ratios are those of the runs' CPU times (the times themselves are the machine's, not
     # asserted: two 1-thread processes took 1.4-2.7 times the CPU of one alone in short runs here).
     # The row prints every value to 1e-4, so a ratio of two ~0.03 s times is good to their rounding.

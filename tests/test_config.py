@@ -14,7 +14,10 @@ def test_defaults_are_the_paper_case():
     assert cfg["model"]["kernel"] == "hyperbolic" and cfg["model"]["eta"] == 1.0 and cfg["model"]["dt"] == 0.005
     assert cfg["drop"]["nx"] * cfg["drop"]["ny"] == 2500 and cfg["experiment"]["aspect_ratio"] == 4.0
     assert cfg["experiment"]["t_end"] == 400.0
-    assert cfg["model"]["kgc"] is False  # chosen by measurement, docs/validation.md
+    # chosen by measurement, docs/validation.md: the paper's KGC, the drop condensed with it, and the
+    # interface relaxation of the free run's continuity density
+    assert cfg["model"]["kgc"] is True and cfg["equilibrate"]["kgc"] is True
+    assert cfg["model"]["interface_relaxation"] == 1.0
     assert (cfg["model"]["density"], cfg["model"]["work"], cfg["equilibrate"]["density"]) == (
         "continuity", "own", "normalised_summation")
     assert config.validate_config(cfg) == cfg

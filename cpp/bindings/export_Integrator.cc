@@ -106,8 +106,8 @@ H : float >= h, cohesive smoothing length (2.7, support 2H)
 alpha, beta : vdW attraction ā >= 0 and excluded volume b̄ > 0 (2, 0.5)
 k, xi : Boltzmann constant per mass and degrees of freedom (1, 2)
 kappa, eta, zeta : heat conductivity, shear and bulk viscosity (5, 1, 0.1), >= 0
-kgc : kernel gradient correction on the short-range terms (False, by measurement:
-    docs/validation.md; True: the paper's scheme)
+kgc : kernel gradient correction on the short-range terms (True, the paper's scheme; False: the
+    plain sums, whose shear rigidity raises small oscillations' damping; docs/validation.md)
 density : "continuity" (evolved by the continuity equation, the default), "summation"
     (ρ_i = Σ_j m_j W_ij at every evaluation) or "normalised_summation" (that sum divided by
     Σ_j (m_j/ρ_j) W_ij over those sums). An unset continuity density starts normalised.
@@ -120,7 +120,8 @@ delta, delta_sound_speed : δ-SPH density diffusion δ h c0 (δ = 0: off; c0 = 1
 interface_relaxation : relaxation time τ >= dt, or 0 (off; a summed density has none): dρ_i/dt gains
     w_i (ρ^N_i − ρ_i)/τ, ρ^N the normalised summation density of the positions,
     w_i = min(1, |a^coh_i| / interface_acceleration) with a^coh_i the cohesive acceleration
-    (zero in the bulk, inwards within 2H of the surface) (0)
+    (zero in the bulk, inwards within 2H of the surface) (1; with KGC and the continuity density
+    it stops a motion that otherwise grows beneath the surface: docs/validation.md)
 interface_acceleration : |a^coh| > 0 at which that weight reaches 1 (0.04)
 thermostat : None or a temperature > 0 held after every step (equilibration)
 damping : velocity damping rate >= 0, u ← u exp(−damping dt) each step (equilibration)

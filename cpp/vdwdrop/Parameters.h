@@ -26,7 +26,7 @@ struct Parameters {
     Real kappa = 5.0;                  //!< heat conductivity
     Real eta = 1.0;                    //!< shear viscosity
     Real zeta = 0.1;                   //!< bulk viscosity
-    bool kgc = false;                  //!< kernel gradient correction on the short-range terms (off by measurement)
+    bool kgc = true;                   //!< kernel gradient correction on the short-range terms (the paper's)
     //! KGC is blended out near the surface by the smaller eigenvalue lambda of A_i (1 in the bulk):
     //! L_i = A_i^-1 for lambda >= kgc_full, I for lambda <= kgc_none, linear in between.
     Real kgc_none = 0.5;
@@ -64,7 +64,7 @@ struct Parameters {
     //! acceleration, which vanishes in the bulk by symmetry and points inwards within 2H of the
     //! surface. The interface's density then follows its positions; the bulk keeps the continuity
     //! equation (physics.md section 4).
-    Real interface_relaxation = 0.0;
+    Real interface_relaxation = 1.0;
     Real interface_acceleration = 0.04; //!< |a^coh| at which the interface weight reaches 1
     //! Pairing of the thermal energy's work term with the pair force: "own" (particle i's stress
     //! only, the first law with the continuity rate; a particle's pressure work then scales with
