@@ -157,6 +157,9 @@ def main():
     ap.add_argument("--kgc", action="store_true", help="KGC in the free run")
     ap.add_argument("--kgc-held", action="store_true", help="KGC while the drop condenses and is held")
     ap.add_argument("--kgc-form", choices=("variational", "mean"), default="variational", help="how KGC's L enters the pair terms")
+    ap.add_argument("--interface-relaxation", type=float, default=0.0, help="the continuity density's interface "
+                    "relaxation time (model.interface_relaxation; 0, the default here: none, as in the figures of "
+                    "docs/validation.md measured with this script)")
     ap.add_argument("--oscillate", type=float, default=0.0)
     ap.add_argument("--shear", help="comma-separated aspect ratios: the held drop's summed densities after each shear")
     ap.add_argument("--t-free", type=float, default=300.0)
@@ -171,7 +174,7 @@ def main():
                     "start, each reported at the last report time, and Laplace's fit P = sigma / R + c over them")
     a = ap.parse_args()
     report = [float(t) for t in a.report.split(",") if float(t) <= a.t_end]
-    extra = dict(work=a.work, kgc_form=a.kgc_form, eta=a.eta, kgc=a.kgc, free_density=a.free_density, late_damping=a.late_damping,
+    extra = dict(work=a.work, kgc_form=a.kgc_form, interface_relaxation=a.interface_relaxation, eta=a.eta, kgc=a.kgc, free_density=a.free_density, late_damping=a.late_damping,
                  kgc_held=a.kgc_held, spacing=a.spacing, dt=a.dt, h=a.h, shear=[float(v) for v in a.shear.split(",")] if a.shear else None)
     osc = (a.oscillate, a.t_free) if a.oscillate else None
     jobs = [(t, s, a.n, a.t_end, report, extra, osc) for t in a.treatments.split(",") for s in a.starts.split(",")]

@@ -18,7 +18,9 @@ def drift(t_end=10.0, **kw):
 if __name__ == "__main__":
     print(f"threads {vdwdrop.get_num_threads()}")
     print("| variant | relative drift of E over t = 10 |\n|---|---|")
-    for kw in [dict(), dict(dt=0.0025), dict(dt=0.00125), dict(scheme="predictor_corrector"),
-               dict(kgc=True), dict(kgc=True, kgc_form="mean"), dict(density="normalised_summation"), dict(density="summation"),
-               dict(work="symmetric"), dict(shepard_every=20), dict(delta=0.1)]:
-        print(f"| {kw or 'defaults (leapfrog, dt = 0.005)'} | {drift(**kw):.2e} |")
+    plain = dict(kgc=False, interface_relaxation=0.0)  # the uncorrected sums, no interface relaxation
+    for kw in [dict(), dict(dt=0.0025), dict(scheme="predictor_corrector"), dict(kgc_form="mean"),
+               plain, dict(plain, dt=0.0025), dict(plain, dt=0.00125), dict(plain, scheme="predictor_corrector"),
+               dict(plain, density="normalised_summation"), dict(plain, density="summation"),
+               dict(plain, work="symmetric"), dict(plain, shepard_every=20), dict(plain, delta=0.1)]:
+        print(f"| {kw or 'defaults (KGC, interface relaxation, leapfrog, dt = 0.005)'} | {drift(**kw):.2e} |")

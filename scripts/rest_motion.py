@@ -12,10 +12,10 @@ density the part of it that no longer follows the positions. Last, how many of t
 started beyond r = 16 (the frame at t = 0) have since moved by more than 0.3 in r: the exchange
 between the layers of the interface. After each run's rows, the shape noise at rest (the standard
 deviation and the largest magnitude of ln lambda, the time series' aspect_ratio_fixed) and, per
-band at t = 0, the mean of |sum_j V_j grad_i W^H_ij| (V_j = m_j / rho_j, the long kernel of
---H), which is zero where the long kernel's support is full and marks the interface, the mean of
-the weight w_i = min(1, that / --threshold) of bench/experiments/interface_relaxed_density.diff,
-and the fraction of all particles with w_i > 0.5.
+band at t = 0, the mean magnitude of the cohesive acceleration a^coh_i = 2 a sum_j m_j grad_i W^H_ij
+(the long kernel of --H), which is zero where the long kernel's support is full and marks the
+interface, the mean of the interface relaxation's weight w_i = min(1, |a^coh_i| / --threshold)
+(model.interface_acceleration; docs/physics.md section 4), and the fraction of all particles with w_i > 0.5.
 
     .venv/bin/python scripts/rest_motion.py RUN.h5 [RUN.h5 ...] [--times 0,40,80,200] [--h 1.35]
 """
@@ -38,7 +38,8 @@ def main():
     ap.add_argument("--times", default="0,40,80,200")
     ap.add_argument("--h", type=float, default=1.35, help="smoothing length of the hyperbolic kernel")
     ap.add_argument("--H", type=float, default=2.7, help="smoothing length of the long (cohesive) kernel")
-    ap.add_argument("--threshold", type=float, default=0.005, help="gradient at which the interface weight reaches 1")
+    ap.add_argument("--threshold", type=float, default=0.04, help="cohesive acceleration at which the interface weight reaches 1")
+    ap.add_argument("--alpha", type=float, default=2.0, help="the vdW attraction a")
     a = ap.parse_args()
     kernel = vdwdrop.Kernel("hyperbolic", a.h)
     long_kernel = vdwdrop.Kernel("hyperbolic", a.H)
@@ -73,15 +74,15 @@ def main():
                   + " / ".join(f"{offset[b].mean():+.4f}" for b in bands)
                   + f" | {int((np.abs(r - r0)[r0 > 16] > 0.3).sum())}")
         shape = np.log(series["aspect_ratio_fixed"])
-        x0, rho0 = frames["positions"][0], frames["density"][0]
+        x0 = frames["positions"][0]
         pairs = cKDTree(x0).query_pairs(long_kernel.support, output_type="ndarray")
         i, j = np.concatenate([pairs[:, 0], pairs[:, 1]]), np.concatenate([pairs[:, 1], pairs[:, 0]])
         d = x0[i] - x0[j]
         dist = np.linalg.norm(d, axis=1)
-        g = (m[j] / rho0[j] * long_kernel.dwdr(dist) / dist)[:, None] * d
+        g = (2 * a.alpha * m[j] * long_kernel.dwdr(dist) / dist)[:, None] * d
         grad = np.linalg.norm(np.column_stack([np.bincount(i, g[:, 0], len(x0)), np.bincount(i, g[:, 1], len(x0))]), axis=1)
         print(f"{path} | shape noise: ln lambda std {shape.std():.5f}, largest |ln lambda| {np.abs(shape).max():.5f} | "
-              f"|sum_j V_j grad W^H_ij| at t = 0 in r = {names}: "
+              f"|a^coh| at t = 0 in r = {names}: "
               + " / ".join(f"{grad[(r0 >= lo) & (r0 < hi)].mean():.4f}" for lo, hi in BANDS)
               + " | weight: " + " / ".join(f"{np.minimum(1, grad / a.threshold)[(r0 >= lo) & (r0 < hi)].mean():.2f}"
                                           for lo, hi in BANDS)
