@@ -6,7 +6,7 @@ the interior density (r < R/2) is compared with the liquid density rho at which 
 pressure equals the coexistence pressure plus sigma / R, with sigma = P_in R the drop's own
 (virial) Laplace jump:  p(rho, T) = p_coex(T) + P_in.
 
-    .venv/bin/python scripts/condensation_check.py [--temperatures 0.2,0.4] [--n 50]
+    .venv/bin/python scripts/condensation_check.py [--temperatures 0.2,0.4] [--n 50] [--set KEY=VALUE ...]
 """
 
 import argparse
@@ -21,11 +21,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--temperatures", default="0.2,0.4")
     ap.add_argument("--n", type=int, default=50)
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="another configuration key (repeatable)")
     a = ap.parse_args()
     print("| T | rho_l (Maxwell) | P_in = sigma / R | rho_l shifted | interior density | difference | R | settled |")
     print("|---|---|---|---|---|---|---|---|")
     for T in (float(t) for t in a.temperatures.split(",")):
-        cfg = config.load_config(None, [f"drop.temperature={T}", f"drop.nx={a.n}", f"drop.ny={a.n}"])
+        cfg = config.load_config(None, [f"drop.temperature={T}", f"drop.nx={a.n}", f"drop.ny={a.n}", *a.set])
         drop, info = equilibrate(cfg)
         rho_l, rho_g = theory.coexistence(T)
         p_coex = theory.vdw_pressure(rho_l, T)
