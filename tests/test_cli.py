@@ -212,6 +212,9 @@ def test_summary_gives_the_temperatures_and_says_when_kgc_warms_the_drop():
     assert "grows beneath the surface" in text
     assert "grows beneath the surface" not in summary_text(res, run(True, "normalised_summation"))
     assert "grows beneath the surface" not in summary_text(res, run(False, "continuity"))
+    relaxed = run(True, "continuity")
+    relaxed.config["model"]["interface_relaxation"] = 1.0
+    assert "grows beneath the surface" not in summary_text(res, relaxed)
 
 
 def test_summary_says_when_the_arrangement_rigidity_raises_the_damping():

@@ -142,8 +142,8 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
         lines.append(f"note: at h/d0 = {model['h'] / spacing:.2f} (model.h / drop.spacing), below {RIGID_H_OVER_D0}, "
                      f"the particle arrangement's shear rigidity raises the damping of small oscillations above the "
                      f"liquid's (at the default h/d0 = 1.8, 30-63 % above the exact normal mode's; docs/validation.md, "
-                     f"\"Damping of the small-amplitude oscillation\"): take the damping as an upper estimate, or run KGC "
-                     f"with the summed density (docs/validation.md, \"KGC with the summed density\")")
+                     f"\"Damping of the small-amplitude oscillation\"): take the damping as an upper estimate, or run the "
+                     f"default scheme, KGC with the interface relaxation (docs/validation.md, \"The interface relaxation\")")
     if (model.get("kgc") and model.get("density", "continuity") == "continuity"
             and not model.get("interface_relaxation")):
         lines.append("note: with KGC and the continuity density a motion grows beneath the surface and warms the "
