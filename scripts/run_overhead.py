@@ -1,6 +1,6 @@
 """Share of a default run's free-oscillation wall time that goes to anything but the steps.
 
-    .venv/bin/python scripts/run_overhead.py [--t-end 50] [--threads 1]
+    .venv/bin/python scripts/run_overhead.py [--t-end 50] [--threads 1] [--set KEY=VALUE ...]
 
 Starts from the equilibrium drop of the default configuration (cached, or equilibrated once), shears
 it, and times the same free run twice from the same state: as `vdwdrop run` does it (time-series
@@ -40,9 +40,10 @@ def main():
     ap.add_argument("--t-end", type=float, default=50.0)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--repetitions", type=int, default=2)
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="another configuration key (repeatable)")
     args = ap.parse_args()
     vdwdrop.set_num_threads(args.threads)
-    cfg = config.load_config(None, [f"experiment.t_end={args.t_end}", "output.plots=false"])
+    cfg = config.load_config(None, [f"experiment.t_end={args.t_end}", "output.plots=false", *args.set])
     eq, _ = equilibrate(cfg, progress=False)
     full, bare, outside = [], [], []
     for _ in range(args.repetitions):

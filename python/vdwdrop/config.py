@@ -4,9 +4,9 @@ The same table validates configurations, fills defaults and generates ``docs/con
 documentation cannot drift from the code. The [model] defaults are read from the C++ Parameters
 (``vdwdrop._core.default_parameters()``), so ``vdwdrop.Integrator(drop)``, ``vdwdrop run`` and
 vdwdrop-bench run one scheme. Defaults are the paper's flagship case (hyperbolic kernel,
-lambda = 4, eta = 1, 2500 particles, to t = 400) with the density treatment, the work pairing and
-kernel gradient correction (off) chosen by measurement (docs/validation.md); ``--set
-model.kgc=true`` adds the paper's correction.
+lambda = 4, eta = 1, 2500 particles, to t = 400) with the density treatment (the continuity density
+relaxed in the interface), the work pairing and the paper's kernel gradient correction (on) chosen
+by measurement (docs/validation.md).
 """
 
 from __future__ import annotations
@@ -75,7 +75,7 @@ OPTIONS: list[Option] = [
     Option("model.kappa", float, _MODEL["kappa"], "reduced", "Heat conductivity.", ">= 0", _nonneg),
     Option("model.eta", float, _MODEL["eta"], "reduced", "Shear viscosity (1: the paper's 'Re ~ 6'; 0.1: 'Re ~ 60').", ">= 0", _nonneg),
     Option("model.zeta", float, _MODEL["zeta"], "reduced", "Bulk viscosity.", ">= 0", _nonneg),
-    Option("model.kgc", bool, _MODEL["kgc"], "-", "Kernel gradient correction on the short-range terms (the paper's scheme, on by default with model.interface_relaxation: it removes the short-range sums' shear rigidity, so small oscillations follow the exact normal mode; without the relaxation a motion grows in its free run that warms a resting drop; false: the plain sums, whose rigidity raises the small-amplitude damping by 30-63 % at the default resolution; docs/validation.md)."),
+    Option("model.kgc", bool, _MODEL["kgc"], "-", "Kernel gradient correction on the short-range terms (the paper's scheme, on by default with model.interface_relaxation: it removes the short-range sums' shear rigidity, so small oscillations follow the exact normal mode; without the relaxation a motion grows in its free run that warms a resting drop; false with model.interface_relaxation = 0: the plain scheme, whose small-amplitude damping is 30-63 % above the exact normal mode's at the default resolution; docs/validation.md)."),
     Option("model.kgc_cohesive", bool, _MODEL["kgc_cohesive"], "-", "Kernel gradient correction on the cohesive force too (L from the long kernel, same blend; its extra work goes into the thermal energy, so energy stays conserved; needs cohesive_every = 1; it applies while the lattice condenses too). A diagnostic: it removes the cohesive sum's shear rigidity but rescales the attraction at the free surface, and sigma falls to 1.28 (measured with kgc_form = mean; docs/validation.md)."),
     Option("model.kgc_form", str, _MODEL["kgc_form"], "-", "How KGC's L enters each pair's terms: 'variational' (Bonet & Lok 1999: each particle's own L_i grad_i W_ij, pair force m_j (P_i L_i + P_j L_j) grad_i W_ij, the continuity rate with L_i; no torque where fully corrected) or 'mean' (G_ij = (L_i + L_j)/2 grad_i W_ij in every term; its torque spins a condensing drop up, and at eta = 1 that drop does not settle where the variational one does). Both conserve momentum and energy exactly; kgc_cohesive's term is of the mean form with either (docs/validation.md).", choices=("variational", "mean")),
     Option("model.kgc_none", float, _MODEL["kgc_none"], "-", "KGC blend: no correction where the smaller eigenvalue of A_i is below this.", "in [0, kgc_full)", _nonneg),
@@ -212,9 +212,11 @@ def validate_config(cfg: dict) -> dict:
             if v > 0:
                 raise ConfigError(f"'{key}' = {v} is not allowed with {phase} = {density!r}; the Shepard filter "
                                   f"and density diffusion correct an evolved density (set {phase} = 'continuity')")
-    if 0 < m["interface_relaxation"] < m["dt"]:
+    eq_dt = out["equilibrate"]["dt"] if out["equilibrate"]["density"] == "continuity" else 0.0
+    if 0 < m["interface_relaxation"] < max(m["dt"], eq_dt):
         raise ConfigError(f"'model.interface_relaxation' = {m['interface_relaxation']} is not allowed; it must be 0 (off) "
-                          f"or a relaxation time >= model.dt = {m['dt']}")
+                          f"or a relaxation time >= model.dt = {m['dt']} (and >= equilibrate.dt with a continuity "
+                          f"equilibration)")
     if not (m["shepard_full"] > m["shepard_none"] or m["shepard_full"] == m["shepard_none"] == 0):
         raise ConfigError("'model.shepard_full' must be larger than 'model.shepard_none', or both 0")
     for key, k in (("model.cohesive_every", m["cohesive_every"]),

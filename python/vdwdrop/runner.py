@@ -112,6 +112,8 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
         m = run.config.get("model", {})
         kgc = f"{m.get('kgc')}{' (' + m['kgc_form'] + ')' if m.get('kgc') and 'kgc_form' in m else ''}" \
               f"{' kgc_cohesive=True' if m.get('kgc_cohesive') else ''}"
+        relax = m.get("interface_relaxation")
+        kgc += f" interface_relaxation={relax:g}" if relax and m.get("density", "continuity") == "continuity" else ""
         lines.append(f"case: kernel={m.get('kernel')} kgc={kgc} lambda0={ex.get('aspect_ratio')} eta={m.get('eta')} "
                      f"N={run.equilibrium['positions'].shape[0] if run.equilibrium else '?'} t_end={ex.get('t_end')}")
     lines += [
