@@ -101,6 +101,12 @@ LINEAR_AMPLITUDE = 0.25
 RIGID_H_OVER_D0 = 3.6
 
 
+def _relaxes_interface(model: dict) -> bool:
+    """Did the run's interface relaxation act (Parameters::relaxes_interface)? A run file from
+    before the option has no key: it ran without."""
+    return bool(model.get("interface_relaxation")) and model.get("density", "continuity") == "continuity"
+
+
 def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
     def f(name, fmt="{:.4g}"):
         v = res.get(name, math.nan)
@@ -112,8 +118,7 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
         m = run.config.get("model", {})
         kgc = f"{m.get('kgc')}{' (' + m['kgc_form'] + ')' if m.get('kgc') and 'kgc_form' in m else ''}" \
               f"{' kgc_cohesive=True' if m.get('kgc_cohesive') else ''}"
-        relax = m.get("interface_relaxation")
-        kgc += f" interface_relaxation={relax:g}" if relax and m.get("density", "continuity") == "continuity" else ""
+        kgc += f" interface_relaxation={m['interface_relaxation']:g}" if _relaxes_interface(m) else ""
         lines.append(f"case: kernel={m.get('kernel')} kgc={kgc} lambda0={ex.get('aspect_ratio')} eta={m.get('eta')} "
                      f"N={run.equilibrium['positions'].shape[0] if run.equilibrium else '?'} t_end={ex.get('t_end')}")
     lines += [
@@ -146,8 +151,7 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
                      f"liquid's (at the default h/d0 = 1.8, 30-63 % above the exact normal mode's; docs/validation.md, "
                      f"\"Damping of the small-amplitude oscillation\"): take the damping as an upper estimate, or run the "
                      f"default scheme, KGC with the interface relaxation (docs/validation.md, \"The interface relaxation\")")
-    if (model.get("kgc") and model.get("density", "continuity") == "continuity"
-            and not model.get("interface_relaxation")):
+    if model.get("kgc") and model.get("density", "continuity") == "continuity" and not _relaxes_interface(model):
         lines.append("note: with KGC and the continuity density a motion grows beneath the surface and warms the "
                      "drop, at rest too (docs/validation.md, \"The paper's drop\"); model.interface_relaxation "
                      "removes it")
