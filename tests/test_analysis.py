@@ -96,6 +96,20 @@ def test_viscous_normal_mode_limits():
         theory.viscous_normal_mode(1.0, 1.0, 1.0, 5.0)
 
 
+def test_surface_tension_from_mode_inverts_the_viscous_normal_mode():
+    # The sigma whose exact mode has the measured frequency: the mode's own sigma back, Rayleigh's
+    # omega^2 rho R^3 / 6 without viscosity, and above it with (viscosity slows the mode).
+    rho, R = 1.894, 20.5
+    for sigma, eta in ((3.6, 1.0), (3.6, 0.1), (1.2, 2.0)):
+        omega = theory.viscous_normal_mode(sigma, rho, R, eta)[1]
+        assert theory.surface_tension_from_mode(omega, rho, R, eta) == pytest.approx(sigma, rel=1e-9)
+        assert theory.surface_tension_from_mode(omega, rho, R, eta) > omega**2 * rho * R**3 / 6
+    omega = theory.rayleigh_frequency(3.6, rho, R)
+    assert theory.surface_tension_from_mode(omega, rho, R, 0.0) == pytest.approx(3.6, rel=1e-12)
+    with pytest.raises(ValueError, match="omega"):
+        theory.surface_tension_from_mode(-1.0, rho, R, 1.0)
+
+
 def test_viscous_normal_mode_tends_to_the_plane_viscous_surface():
     # Large mode number n at fixed wavenumber k = n/R: Lamb's exact dispersion relation of capillary
     # waves on a deep viscous liquid, (s + 2 nu k^2)^2 + sigma k^3 / rho = 4 nu^2 k^3 (k^2 + s/nu)^(1/2),

@@ -90,6 +90,14 @@ def test_analyze_fits_a_window_without_touching_the_file(run_dir, tmp_path, caps
     assert window["period"] == pytest.approx(8.0, rel=1e-6) and window["damping"] == pytest.approx(0.05, rel=1e-4)
     assert full.get("period") != pytest.approx(8.0, rel=1e-3)
     assert window["energy_drift"] == full["energy_drift"] and window["temperature_end"] == full["temperature_end"]
+    # The sigma the fitted frequency implies: the exact viscous mode with it has that frequency, and
+    # viscosity slows the mode, so it lies above Rayleigh's omega^2 rho R^3 / 6.
+    from vdwdrop import theory
+    from vdwdrop.io import RunFile
+    eta = RunFile(h5).config["model"]["eta"]
+    omega = theory.viscous_normal_mode(window["sigma_from_mode"], window["interior_density"], window["radius"], eta)[1]
+    assert omega == pytest.approx(2 * np.pi / 8, rel=1e-6)
+    assert window["sigma_from_mode"] > window["sigma_from_frequency"]
     assert cli.main(["analyze", h5, "--t-max", "20"]) == 0
     assert "(fitted over t <= 20)" in capsys.readouterr().out
     with h5py.File(h5, "r") as f:

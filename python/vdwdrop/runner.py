@@ -9,7 +9,7 @@ import time as _time
 import h5py
 import numpy as np
 
-from . import analysis
+from . import analysis, theory
 from ._core import set_num_threads
 from .config import to_toml, validate_config
 from .experiment import equilibrate, oscillate, with_interior_pressures
@@ -65,8 +65,13 @@ def analyze_run(h5_path, write=True, t_max=None) -> dict:
     res["interior_pressure"] = p_in = float(info.get("interior_pressure", math.nan))
     sigma_laplace = analysis.surface_tension_laplace(p_in, R) if np.isfinite(p_in) else math.nan
     res["sigma_laplace"] = sigma_laplace
-    # Cross-check: the surface tension the measured frequency implies, sigma = omega^2 rho R^3 / 6.
+    # Cross-checks: the surface tension the measured frequency implies, Rayleigh's omega^2 rho R^3 / 6
+    # and the exact viscous normal mode's (the theory at the paper's Re, slower than Rayleigh's).
     res["sigma_from_frequency"] = res["omega"] ** 2 * rho * R**3 / 6 if res["fit_ok"] else math.nan
+    try:
+        res["sigma_from_mode"] = theory.surface_tension_from_mode(res["omega"], rho, R, eta) if res["fit_ok"] else math.nan
+    except (ValueError, RuntimeError):
+        res["sigma_from_mode"] = math.nan
     res["interior_density"] = rho
     res["radius"] = R
     res["reynolds"] = analysis.reynolds_number(rho, sigma_laplace, R, eta) if sigma_laplace > 0 else math.nan
@@ -127,8 +132,9 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
         f"damping {f('damping', '{:.5f}')} ± {f('damping_err', '{:.5f}')}, "
         f"amplitude (ln lambda) {f('amplitude', '{:.3f}')} ± {f('amplitude_err', '{:.3f}')}"
         + (f" (fitted over t <= {res['fit_t_max']:g})" if "fit_t_max" in res else ""),
-        f"surface tension: Laplace (one drop) {f('sigma_laplace', '{:.3g}')}, from the measured frequency "
-        f"{f('sigma_from_frequency', '{:.3g}')} (Re = {f('reynolds_from_frequency', '{:.3g}')})",
+        f"surface tension: Laplace (one drop) {f('sigma_laplace', '{:.3g}')}; from the measured frequency "
+        f"{f('sigma_from_mode', '{:.3g}')} through the exact viscous mode, {f('sigma_from_frequency', '{:.3g}')} "
+        f"through Rayleigh's omega^2 rho R^3 / 6 (Re = {f('reynolds_from_frequency', '{:.3g}')} with that)",
         f"linear theory (Laplace sigma): period {f('linear_period', '{:.2f}')}, damping {f('linear_gamma2', '{:.5f}')}; "
         f"Re = {f('reynolds', '{:.3g}')}",
         f"exact viscous normal mode (Laplace sigma): period {f('mode_period', '{:.2f}')}, damping {f('mode_damping', '{:.5f}')}",

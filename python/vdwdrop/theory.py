@@ -25,6 +25,7 @@ __all__ = [
     "viscous_damping",
     "linear_period",
     "viscous_normal_mode",
+    "surface_tension_from_mode",
     "planar_surface_tension",
     "square_gradient_surface_tension",
     "stability_limits",
@@ -166,6 +167,35 @@ def viscous_normal_mode(sigma, rho, R, eta, mode=2):
         if not np.all(np.isfinite(sol.x)) or s.imag <= 1e-9 * w0:
             raise RuntimeError(f"mode {mode} has no oscillating root at Oh = {oh:.4g} (overdamped near Oh = {oh_target:.4g})")
     return -s.real / tau, s.imag / tau
+
+
+def surface_tension_from_mode(omega, rho, R, eta, mode=2):
+    """The surface tension whose exact viscous normal mode (viscous_normal_mode) has angular frequency omega.
+
+    The inverse of viscous_normal_mode's frequency at fixed rho, R and eta: the sigma a measured
+    oscillation frequency implies. For eta = 0 it is Rayleigh's omega^2 rho R^3 / (n (n^2 - 1)); a
+    viscous mode is slower than Rayleigh's, so at the paper's Re of about 11 it is a few per cent
+    above that estimate. Raises ValueError for non-positive omega, rho or R, or eta < 0, and
+    RuntimeError where no sigma up to 100 times Rayleigh's gives a mode that fast.
+    """
+    if not (omega > 0 and rho > 0 and R > 0) or eta < 0:
+        raise ValueError(f"surface_tension_from_mode needs omega, rho, R > 0 and eta >= 0 (got {omega}, {rho}, {R}, {eta})")
+    rayleigh = omega**2 * rho * R**3 / (mode * (mode**2 - 1))
+    if eta == 0:
+        return rayleigh
+
+    def excess(log_sigma):
+        try:
+            return viscous_normal_mode(math.exp(log_sigma), rho, R, eta, mode)[1] - omega
+        except RuntimeError:  # overdamped: no oscillation at this sigma, so slower than omega
+            return -omega
+
+    lo, hi = math.log(rayleigh), math.log(100 * rayleigh)
+    if excess(lo) > 0:  # cannot happen for a mode that viscosity slows; guard the bracket anyway
+        lo = math.log(rayleigh / 100)
+    if excess(hi) < 0:
+        raise RuntimeError(f"no surface tension up to {100 * rayleigh:.4g} gives mode {mode} the frequency {omega:.6g}")
+    return math.exp(optimize.brentq(excess, lo, hi, xtol=1e-13))
 
 
 class PlanarInterface(NamedTuple):
