@@ -19,8 +19,9 @@ from vdwdrop.io import RunFile
 from vdwdrop.runner import load_initial_drop
 
 
-def smallest_eigenvalue(x, V, kernel):
-    xij = x[:, None, :] - x[None, :, :]
+def smallest_eigenvalue(x, V, kernel, rows=slice(None)):
+    """Smaller eigenvalue of A_i's symmetric part for the particles in rows (all by default)."""
+    xij = x[rows, None, :] - x[None, :, :]
     r = np.sqrt((xij**2).sum(-1))
     dw = kernel.dwdr(r.ravel()).reshape(r.shape)
     g = xij * np.divide(dw, r, out=np.zeros_like(r), where=r > 0)[..., None]
