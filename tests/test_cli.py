@@ -226,6 +226,24 @@ def test_summary_gives_the_temperatures_and_says_when_kgc_warms_the_drop():
     assert "kgc=True interface_relaxation=1 lambda0=4.0" in summary_text(res, relaxed)
 
 
+def test_summary_says_when_the_corrected_schemes_gain_matters_to_the_damping():
+    from types import SimpleNamespace
+
+    from vdwdrop.runner import KGC_DAMPING_DEFICIT, summary_text
+
+    def run(kgc):
+        config = {"model": {"h": 1.35, "kgc": kgc, "kernel": "hyperbolic", "interface_relaxation": 1.0},
+                  "drop": {"spacing": 0.75}, "experiment": {"aspect_ratio": 1.2}}
+        return SimpleNamespace(config=config, equilibrium={"positions": np.zeros((4, 2))})
+
+    eta01 = {"period": 177.0, "amplitude": 0.18, "damping": 0.00025, "mode_damping": 0.00048}
+    text = summary_text(eta01, run(True))
+    assert "lower estimate" in text and f"{KGC_DAMPING_DEFICIT:g}" in text and "42%" in text
+    assert "lower estimate" not in summary_text({**eta01, "mode_damping": 0.00423}, run(True))  # eta = 1, N = 2500
+    assert "lower estimate" not in summary_text(eta01, run(False))
+    assert "lower estimate" not in summary_text({**eta01, "amplitude": 1.4}, run(True))
+
+
 def test_summary_says_when_the_arrangement_rigidity_raises_the_damping():
     from types import SimpleNamespace
 

@@ -104,6 +104,11 @@ LINEAR_AMPLITUDE = 0.25
 # small oscillation's damping: the finest measured, 11 % above the exact mode with the hyperbolic
 # kernel (docs/validation.md, "Damping of the small-amplitude oscillation"; 6-78 % at 1.8-2.9).
 RIGID_H_OVER_D0 = 3.6
+# The default (KGC) scheme's small-amplitude damping falls short of the exact normal mode's by about
+# this rate at N >= 2500 (0.00014-0.00025; its numerical gain without viscosity is 0.0001 at N = 2500;
+# docs/validation.md, "Without viscosity, and at eta = 0.1"). The summary says so where it is a tenth
+# of the exact mode's damping or more.
+KGC_DAMPING_DEFICIT = 2e-4
 
 
 def _relaxes_interface(model: dict) -> bool:
@@ -157,6 +162,14 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
                      f"liquid's (at the default h/d0 = 1.8, 30-63 % above the exact normal mode's; docs/validation.md, "
                      f"\"Damping of the small-amplitude oscillation\"): take the damping as an upper estimate, or run the "
                      f"default scheme, KGC with the interface relaxation (docs/validation.md, \"The interface relaxation\")")
+    mode_damping = res.get("mode_damping", math.nan)
+    if (fitted and abs(amplitude) <= LINEAR_AMPLITUDE and model.get("kgc") and isinstance(mode_damping, float)
+            and 0 < mode_damping < 10 * KGC_DAMPING_DEFICIT):
+        lines.append(f"note: with KGC the small oscillation's damping falls short of the exact mode's by about "
+                     f"{KGC_DAMPING_DEFICIT:g} (measured at N = 2500-10000, eta = 1 and 0.1; the corrected scheme gains energy without "
+                     f"viscosity), "
+                     f"which is {KGC_DAMPING_DEFICIT / mode_damping:.0%} of this drop's {mode_damping:.5f}: take the "
+                     f"damping as a lower estimate (docs/validation.md, \"Without viscosity, and at eta = 0.1\")")
     if model.get("kgc") and model.get("density", "continuity") == "continuity" and not _relaxes_interface(model):
         lines.append("note: with KGC and the continuity density a motion grows beneath the surface and warms the "
                      "drop, at rest too (docs/validation.md, \"The paper's drop\"); model.interface_relaxation "
