@@ -56,10 +56,10 @@ def main():
         lam = float(smallest_eigenvalue(x, m / rho, vdwdrop.Kernel(model["kernel"], float(model["h"])), inner).mean())
         A_t = c * lam
         kgc = bool(model["kgc"])
-        vdw = dict(alpha=float(model["alpha"]), k=float(model["k"]), H=float(model["H"]), kernel=model["kernel"])
-        beta = float(model["beta"])
-        biased = theory.planar_surface_tension(T, beta=beta * c, **{**vdw, "k": vdw["k"] * (1.0 if kgc else A_t / c)}).sigma
-        exact = theory.planar_surface_tension(T, beta=beta, **vdw).sigma
+        alpha, beta, k = float(model["alpha"]), float(model["beta"]), float(model["k"])
+        kernel = dict(H=float(model["H"]), kernel=model["kernel"])
+        biased = theory.planar_surface_tension(T, alpha, beta * c, k if kgc else k * A_t / c, **kernel).sigma
+        exact = theory.planar_surface_tension(T, alpha, beta, k, **kernel).sigma
         print(f"| {path} | {len(x)} | {cfg['drop']['spacing']:.4g} | {kgc} | {T:g} | {R:.3f} | "
               f"{float(info['interior_pressure']) * R:.3f} | {rho[inner].mean():.4f} | {n:.4f} | {c:.4f} | {A_t:.4f} | "
               f"{biased:.3f} | {exact:.3f} |")

@@ -166,9 +166,8 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
     if (fitted and abs(amplitude) <= LINEAR_AMPLITUDE and model.get("kgc") and isinstance(mode_damping, float)
             and 0 < mode_damping < 10 * KGC_DAMPING_DEFICIT):
         lines.append(f"note: with KGC the small oscillation's damping falls short of the exact mode's by about "
-                     f"{KGC_DAMPING_DEFICIT:g} (measured at N = 2500-10000, eta = 1 and 0.1; the corrected scheme gains energy without "
-                     f"viscosity), "
-                     f"which is {KGC_DAMPING_DEFICIT / mode_damping:.0%} of this drop's {mode_damping:.5f}: take the "
+                     f"{KGC_DAMPING_DEFICIT:g} (measured at eta = 1 for N = 2500-10000 and at eta = 0.1 for N = 2500; without "
+                     f"viscosity the corrected scheme's oscillation draws on the heat), which is {KGC_DAMPING_DEFICIT / mode_damping:.0%} of this drop's {mode_damping:.5f}: take the "
                      f"damping as a lower estimate (docs/validation.md, \"Without viscosity, and at eta = 0.1\")")
     if model.get("kgc") and model.get("density", "continuity") == "continuity" and not _relaxes_interface(model):
         lines.append("note: with KGC and the continuity density a motion grows beneath the surface and warms the "

@@ -190,9 +190,7 @@ def surface_tension_from_mode(omega, rho, R, eta, mode=2):
         except RuntimeError:  # overdamped: no oscillation at this sigma, so slower than omega
             return -omega
 
-    lo, hi = math.log(rayleigh), math.log(100 * rayleigh)
-    if excess(lo) > 0:  # cannot happen for a mode that viscosity slows; guard the bracket anyway
-        lo = math.log(rayleigh / 100)
+    lo, hi = math.log(rayleigh), math.log(100 * rayleigh)  # viscosity slows the mode: sigma >= Rayleigh's
     if excess(hi) < 0:
         raise RuntimeError(f"no surface tension up to {100 * rayleigh:.4g} gives mode {mode} the frequency {omega:.6g}")
     return math.exp(optimize.brentq(excess, lo, hi, xtol=1e-13))
