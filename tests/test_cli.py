@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import vdwdrop
-from vdwdrop import cli, io
+from vdwdrop import analysis, cli, io
 
 SMALL = ["drop.nx=16", "drop.ny=16", "equilibrate.t_min=5", "equilibrate.t_max=20", "experiment.t_end=30",
          "experiment.frame_every=5", "experiment.shape_times=[0, 10, 20, 30]"]
@@ -49,6 +49,9 @@ def test_run_writes_every_documented_dataset(run_dir):
         core = np.linalg.norm(x_last - (m[:, None] * x_last).sum(0) / m.sum(), axis=1) < 0.5 * f["analysis"].attrs["radius"]
         assert f["analysis"].attrs["core_temperature_end"] == pytest.approx(T_last[core].mean(), rel=1e-12)
         assert f["analysis"].attrs["temperature_end"] == f["timeseries/temperature"][-1]
+        first, last = f["frames/positions"][0], f["frames/positions"][-1]
+        assert f["analysis"].attrs["clustering_start"] == analysis.clustering_index(first)
+        assert f["analysis"].attrs["clustering_end"] == analysis.clustering_index(last)
     run = io.RunFile(h5)
     ts = run.timeseries
     assert ts["aspect_ratio_fixed"][0] == pytest.approx(4.0, rel=0.05)
@@ -263,3 +266,16 @@ def test_summary_says_when_the_arrangement_rigidity_raises_the_damping():
     cubic.config["model"]["kernel"] = "cubic"
     assert "rigidity" not in summary_text(small, cubic)  # measured with the hyperbolic kernel only
     assert "rigidity" not in summary_text({"period": 222.0, "amplitude": 1.47}, run(1.35, 0.75))
+
+
+def test_summary_says_when_the_particles_pair_up():
+    from vdwdrop.runner import CLUSTERING_NOTE, summary_text
+
+    liquid = summary_text({"period": 80.0, "amplitude": 0.18, "clustering_start": 0.0, "clustering_end": 0.0})
+    paired = summary_text({"period": 80.0, "amplitude": 0.18, "clustering_start": 0.0, "clustering_end": 0.037})
+    assert "paired particles (nearest neighbour within half the mean spacing): fraction 0.000 at the start" in liquid
+    assert "note:" not in liquid
+    assert "note: 3.7% of the particles have paired up" in paired and "normalised_summation" in paired
+    assert 0 < CLUSTERING_NOTE < 0.037
+    assert "paired" not in summary_text({"period": 80.0, "amplitude": 0.18})  # a run file without frames
+

@@ -27,6 +27,14 @@ def _core_temperature(frames, mass, radius) -> float:
     return float((mass[inside] * T[inside]).sum() / mass[inside].sum()) if inside.any() else math.nan
 
 
+def _clustering(frames) -> tuple[float, float]:
+    """analysis.clustering_index of the free run's first and last frames (NaN without frames)."""
+    if not frames or len(frames.get("time", ())) == 0 or frames["positions"].shape[1] < 3:
+        return math.nan, math.nan
+    x = frames["positions"]
+    return analysis.clustering_index(x[0]), analysis.clustering_index(x[-1])
+
+
 def analyze_run(h5_path, write=True, t_max=None) -> dict:
     """Fit lambda(t) and derive the physics of a run file; stores the results in /analysis.
 
@@ -86,6 +94,7 @@ def analyze_run(h5_path, write=True, t_max=None) -> dict:
     res["temperature_start"] = float(T[0]) if len(T) else math.nan
     res["temperature_end"] = float(T[-1]) if len(T) else math.nan
     res["core_temperature_end"] = _core_temperature(run.frames, (run.equilibrium or {}).get("mass"), R)
+    res["clustering_start"], res["clustering_end"] = _clustering(run.frames)
     res["t_end"] = float(t[-1]) if len(t) else math.nan
     if write:
         try:
@@ -104,6 +113,11 @@ LINEAR_AMPLITUDE = 0.25
 # small oscillation's damping: the finest measured, 11 % above the exact mode with the hyperbolic
 # kernel (docs/validation.md, "Damping of the small-amplitude oscillation"; 6-78 % at 1.8-2.9).
 RIGID_H_OVER_D0 = 3.6
+# Fraction of the particles paired up at the end of the free run (analysis.clustering_index: nearest
+# neighbour within half the mean spacing) above which the summary says so: 0 in a liquid drop, 0.04
+# for the default scheme at eta = 0.1 and h/d0 = 2.5 (docs/validation.md, "Without viscosity, and
+# at eta = 0.1").
+CLUSTERING_NOTE = 0.01
 # The default (KGC) scheme's small-amplitude damping falls short of the exact normal mode's by about
 # this rate at N >= 2500 (0.00014-0.00025; its numerical gain without viscosity is 0.0001 at N = 2500;
 # docs/validation.md, "Without viscosity, and at eta = 0.1"). The summary says so where it is a tenth
@@ -147,6 +161,17 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
         f"temperature: mean {f('temperature_start', '{:.4f}')} at the start of the free run, "
         f"{f('temperature_end', '{:.4f}')} at its end ({f('core_temperature_end', '{:.4f}')} within R/2)",
     ]
+    clustering = res.get("clustering_end", math.nan)
+    if isinstance(clustering, (int, float)) and np.isfinite(clustering):
+        lines.append(f"paired particles (nearest neighbour within half the mean spacing): fraction {f('clustering_start', '{:.3f}')} "
+                     f"at the start of the free run, {clustering:.3f} at its end")
+        if clustering > CLUSTERING_NOTE:
+            lines.append(f"note: {clustering:.1%} of the particles have paired up by the end of the free run: the particle "
+                         f"arrangement has collapsed locally and the figures above are not the liquid's. The cubic spline "
+                         f"does this (the tensile instability); KGC with the continuity density does it with too little viscosity "
+                         f"(eta = 0 at the default h/d0 = 1.8, eta = 0.1 at h/d0 = 2.5), where model.density = "
+                         f"\"normalised_summation\" holds it off for small oscillations (docs/validation.md, "
+                         f"\"Without viscosity, and at eta = 0.1\")")
     amplitude = res.get("amplitude", math.nan)
     fitted = isinstance(amplitude, (int, float)) and np.isfinite(amplitude)
     if fitted and abs(amplitude) > LINEAR_AMPLITUDE:

@@ -44,7 +44,7 @@ __all__ = ["load_sweep", "expand_runs", "run_one", "run_sweep", "RESULT_KEYS"]
 
 RESULT_KEYS = ["period", "period_err", "damping", "damping_err", "amplitude", "amplitude_err", "reynolds",
                "reynolds_from_frequency", "sigma_from_frequency", "sigma_from_mode", "interior_density", "radius", "energy_drift",
-               "temperature_end", "core_temperature_end"]
+               "temperature_end", "core_temperature_end", "clustering_end"]
 
 
 def load_sweep(path) -> dict:
