@@ -3,13 +3,13 @@
 
 For each run file (a free run at rest, experiment.aspect_ratio = 1) and each time it prints the total
 kinetic energy and mean temperature of the time series, and from the nearest frame: the kinetic energy
-in radial bands (r < 10, 10-16, 16-19, beyond 19, about the centre of mass), the
+in radial bands (--bands; r < 10, 10-16, 16-19, beyond 19 by default, about the centre of mass), the
 mean cosine between the velocities of particles closer than 0.9 (near 1 for a flow on the drop's
 scale, near 0 for one on the particles'), the nearest-neighbour distance (least and mean), and, per
 band, the mean of rho_i minus the normalised summation density of the frame's positions
 (scripts/shear_density.py's sum): zero at every time for a summed density, and for a continuity
 density the part of it that no longer follows the positions. Last, how many of the particles that
-started beyond r = 16 (the frame at t = 0) have since moved by more than 0.3 in r: the exchange
+started beyond the last band but one (r = 16 by default; the frame at t = 0) have since moved by more than 0.3 in r: the exchange
 between the layers of the interface. After each run's rows, the shape noise at rest (the standard
 deviation and the largest magnitude of ln lambda, the time series' aspect_ratio_fixed) and, per
 band at t = 0, the mean magnitude of the cohesive acceleration a^coh_i = 2 a sum_j m_j grad_i W^H_ij
@@ -17,7 +17,7 @@ band at t = 0, the mean magnitude of the cohesive acceleration a^coh_i = 2 a sum
 interface, the mean of the interface relaxation's weight w_i = min(1, |a^coh_i| / --threshold)
 (model.interface_acceleration; docs/physics.md section 4), and the fraction of all particles with w_i > 0.5.
 
-    .venv/bin/python scripts/rest_motion.py RUN.h5 [RUN.h5 ...] [--times 0,40,80,200] [--h 1.35]
+    .venv/bin/python scripts/rest_motion.py RUN.h5 [RUN.h5 ...] [--times 0,40,80,200] [--h 1.35] [--bands 10,16,19]
 """
 
 import argparse
@@ -29,7 +29,12 @@ import vdwdrop
 from shear_density import normalised_sum
 from vdwdrop.io import RunFile
 
-BANDS = ((0, 10), (10, 16), (16, 19), (19, np.inf))
+def bands_from(edges: str):
+    """Radial bands (lo, hi) from their inner edges, e.g. "10,16,19": r < 10, 10-16, 16-19, beyond 19."""
+    cuts = [0.0] + [float(v) for v in edges.split(",")] + [np.inf]
+    if any(b <= a for a, b in zip(cuts, cuts[1:])):
+        raise SystemExit(f"--bands must be increasing positive radii, got {edges!r}")
+    return tuple(zip(cuts, cuts[1:]))
 
 
 def main():
@@ -40,12 +45,16 @@ def main():
     ap.add_argument("--H", type=float, default=2.7, help="smoothing length of the long (cohesive) kernel")
     ap.add_argument("--threshold", type=float, default=0.04, help="cohesive acceleration at which the interface weight reaches 1")
     ap.add_argument("--alpha", type=float, default=2.0, help="the vdW attraction a")
+    ap.add_argument("--bands", default="10,16,19",
+                    help="inner edges of the radial bands (default for R = 20.5; the exchange counts the particles beyond the last but one)")
     a = ap.parse_args()
+    BANDS = bands_from(a.bands)
+    outer = BANDS[-2][0]
     kernel = vdwdrop.Kernel("hyperbolic", a.h)
     long_kernel = vdwdrop.Kernel("hyperbolic", a.H)
     names = ", ".join(f"{lo:g}-{hi:g}" for lo, hi in BANDS)
     print(f"run | t | kinetic energy, mean T | kinetic energy in r = {names} | velocity cosine | nearest neighbour least / mean | "
-          f"rho - normalised sum in r = {names} | moved > 0.3 in r, of those beyond r = 16 at t = 0")
+          f"rho - normalised sum in r = {names} | moved > 0.3 in r, of those beyond r = {outer:g} at t = 0")
     for path in a.runs:
         run = RunFile(path)
         frames, series = run.frames, run.timeseries
@@ -72,7 +81,7 @@ def main():
                   + f"(frame t = {frames['time'][k]:.0f}) " + " / ".join(f"{kinetic[b].sum():.3f}" for b in bands)
                   + f" | {cosine.mean():.2f} | {nearest.min():.3f} / {nearest.mean():.3f} | "
                   + " / ".join(f"{offset[b].mean():+.4f}" for b in bands)
-                  + f" | {int((np.abs(r - r0)[r0 > 16] > 0.3).sum())}")
+                  + f" | {int((np.abs(r - r0)[r0 > outer] > 0.3).sum())}")
         shape = np.log(series["aspect_ratio_fixed"])
         x0 = frames["positions"][0]
         pairs = cKDTree(x0).query_pairs(long_kernel.support, output_type="ndarray")
