@@ -169,8 +169,8 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
             lines.append(f"note: {clustering:.1%} of the particles have paired up by the end of the free run: the particle "
                          f"arrangement has collapsed locally and the figures above are not the liquid's. The cubic spline "
                          f"does this (the tensile instability); KGC with the continuity density does it with too little viscosity "
-                         f"(eta = 0 at the default h/d0 = 1.8, eta = 0.1 at h/d0 = 2.5), where model.density = "
-                         f"\"normalised_summation\" holds it off for small oscillations (docs/validation.md, "
+                         f"(eta = 0 at the default h/d0 = 1.8, eta = 0.1 at h/d0 = 2.5), where model.interface_relaxation "
+                         f"= 0.1 or, for small oscillations, model.density = \"normalised_summation\" holds it off (docs/validation.md, "
                          f"\"Without viscosity, and at eta = 0.1\")")
     amplitude = res.get("amplitude", math.nan)
     fitted = isinstance(amplitude, (int, float)) and np.isfinite(amplitude)
