@@ -29,6 +29,7 @@ import vdwdrop
 from shear_density import normalised_sum
 from vdwdrop.io import RunFile
 
+
 def bands_from(edges: str):
     """Radial bands (lo, hi) from their inner edges, e.g. "10,16,19": r < 10, 10-16, 16-19, beyond 19."""
     cuts = [0.0] + [float(v) for v in edges.split(",")] + [np.inf]
@@ -48,11 +49,11 @@ def main():
     ap.add_argument("--bands", default="10,16,19",
                     help="inner edges of the radial bands (default for R = 20.5; the exchange counts the particles beyond the last but one)")
     a = ap.parse_args()
-    BANDS = bands_from(a.bands)
-    outer = BANDS[-2][0]
+    radial_bands = bands_from(a.bands)
+    outer = radial_bands[-2][0]
     kernel = vdwdrop.Kernel("hyperbolic", a.h)
     long_kernel = vdwdrop.Kernel("hyperbolic", a.H)
-    names = ", ".join(f"{lo:g}-{hi:g}" for lo, hi in BANDS)
+    names = ", ".join(f"{lo:g}-{hi:g}" for lo, hi in radial_bands)
     print(f"run | t | kinetic energy, mean T | kinetic energy in r = {names} | velocity cosine | nearest neighbour least / mean | "
           f"rho - normalised sum in r = {names} | moved > 0.3 in r, of those beyond r = {outer:g} at t = 0")
     for path in a.runs:
@@ -76,7 +77,7 @@ def main():
             cosine = (ui * uj).sum(axis=1) / (np.linalg.norm(ui, axis=1) * np.linalg.norm(uj, axis=1) + 1e-300)
             nearest = tree.query(x, k=2)[0][:, 1]
             offset = rho - normalised_sum(x, m, kernel)
-            bands = [(r >= lo) & (r < hi) for lo, hi in BANDS]
+            bands = [(r >= lo) & (r < hi) for lo, hi in radial_bands]
             print(f"{path} | {series['time'][q]:.0f} | {series['kinetic'][q]:.3f}, {series['temperature'][q]:.4f} | "
                   + f"(frame t = {frames['time'][k]:.0f}) " + " / ".join(f"{kinetic[b].sum():.3f}" for b in bands)
                   + f" | {cosine.mean():.2f} | {nearest.min():.3f} / {nearest.mean():.3f} | "
@@ -92,9 +93,9 @@ def main():
         grad = np.linalg.norm(np.column_stack([np.bincount(i, g[:, 0], len(x0)), np.bincount(i, g[:, 1], len(x0))]), axis=1)
         print(f"{path} | shape noise: ln lambda std {shape.std():.5f}, largest |ln lambda| {np.abs(shape).max():.5f} | "
               f"|a^coh| at t = 0 in r = {names}: "
-              + " / ".join(f"{grad[(r0 >= lo) & (r0 < hi)].mean():.4f}" for lo, hi in BANDS)
+              + " / ".join(f"{grad[(r0 >= lo) & (r0 < hi)].mean():.4f}" for lo, hi in radial_bands)
               + " | weight: " + " / ".join(f"{np.minimum(1, grad / a.threshold)[(r0 >= lo) & (r0 < hi)].mean():.2f}"
-                                          for lo, hi in BANDS)
+                                          for lo, hi in radial_bands)
               + f", above 0.5 for {(np.minimum(1, grad / a.threshold) > 0.5).mean():.0%} of the particles")
 
 
