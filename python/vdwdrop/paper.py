@@ -198,11 +198,14 @@ def reproduce(outdir, quick=False, workers=None, log=print) -> str:
     if os.path.exists(path) and row.get("status") != "failed":
         a = RunFile(path).analysis
         lt = analysis.linear_theory(sigma, a["interior_density"], a["radius"], 1.0)
+        laplace_vs_mode = 100 * (sigma / a.get("sigma_from_mode", np.nan) - 1)
         lin_line = (f"measured period {_fmt(a.get('period'))} ± {_fmt(a.get('period_err'))}, damping "
                     f"{_fmt(a.get('damping'))} ± {_fmt(a.get('damping_err'))}; linear theory with the Laplace σ: "
                     f"period {_fmt(lt['period'])}, damping γ₂ = {_fmt(lt['gamma2'])}; the exact normal mode of the "
-                    f"viscous drop: period {_fmt(lt['mode_period'])}, damping {_fmt(lt['mode_damping'])}; the measured frequency "
-                    f"implies σ = (ω² + γ²)ρR³/6 = {_fmt((a['omega'] ** 2 + a['damping'] ** 2) * a['interior_density'] * a['radius'] ** 3 / 6)}")
+                    f"viscous drop: period {_fmt(lt['mode_period'])}, damping {_fmt(lt['mode_damping'])}. The measured frequency "
+                    f"implies σ = {_fmt(a.get('sigma_from_mode'))} through the exact viscous mode (the Laplace fit's σ is "
+                    f"{_fmt(laplace_vs_mode, '{:+.1f}')} % from it) and {_fmt(a.get('sigma_from_frequency'))} "
+                    f"through Rayleigh's ω²ρR³/6, which neglects the viscosity's slowing of the mode")
 
     lines = ["# Reproduction of Ma, Su, Liu & Meng (2015)", "",
              f"Made by `vdwdrop paper{' --quick' if quick else ''}` in {time.perf_counter() - t0:.0f} s "
