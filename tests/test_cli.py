@@ -49,8 +49,8 @@ def test_run_writes_every_documented_dataset(run_dir):
         core = np.linalg.norm(x_last - (m[:, None] * x_last).sum(0) / m.sum(), axis=1) < 0.5 * f["analysis"].attrs["radius"]
         assert f["analysis"].attrs["core_temperature_end"] == pytest.approx(T_last[core].mean(), rel=1e-12)
         assert f["analysis"].attrs["temperature_end"] == f["timeseries/temperature"][-1]
-        first, last = f["frames/positions"][0], f["frames/positions"][-1]
-        assert f["analysis"].attrs["clustering_start"] == analysis.clustering_index(first)
+        equilibrium, last = f["equilibrium/positions"][:], f["frames/positions"][-1]
+        assert f["analysis"].attrs["clustering_equilibrium"] == analysis.clustering_index(equilibrium)
         assert f["analysis"].attrs["clustering_end"] == analysis.clustering_index(last)
     run = io.RunFile(h5)
     ts = run.timeseries
@@ -271,9 +271,9 @@ def test_summary_says_when_the_arrangement_rigidity_raises_the_damping():
 def test_summary_says_when_the_particles_pair_up():
     from vdwdrop.runner import CLUSTERING_NOTE, summary_text
 
-    liquid = summary_text({"period": 80.0, "amplitude": 0.18, "clustering_start": 0.0, "clustering_end": 0.0})
-    paired = summary_text({"period": 80.0, "amplitude": 0.18, "clustering_start": 0.0, "clustering_end": 0.037})
-    assert "paired particles (nearest neighbour within half the mean spacing): fraction 0.000 at the start" in liquid
+    liquid = summary_text({"period": 80.0, "amplitude": 0.18, "clustering_equilibrium": 0.0, "clustering_end": 0.0})
+    paired = summary_text({"period": 80.0, "amplitude": 0.18, "clustering_equilibrium": 0.0, "clustering_end": 0.037})
+    assert "paired particles (nearest neighbour within half the mean spacing): fraction 0.000 in the equilibrium drop, 0.000 at the end of the free run" in liquid
     assert "note:" not in liquid
     assert "note: 3.7% of the particles have paired up" in paired and "normalised_summation" in paired
     assert 0 < CLUSTERING_NOTE < 0.037

@@ -27,12 +27,17 @@ def _core_temperature(frames, mass, radius) -> float:
     return float((mass[inside] * T[inside]).sum() / mass[inside].sum()) if inside.any() else math.nan
 
 
-def _clustering(frames) -> tuple[float, float]:
-    """analysis.clustering_index of the free run's first and last frames (NaN without frames)."""
+def _clustering(equilibrium, frames) -> tuple[float, float]:
+    """analysis.clustering_index of the equilibrium drop and of the free run's last frame (NaN where absent).
+
+    The equilibrium drop, not the first frame: the shear halves the minor axis's spacing at
+    lambda0 = 4, which that index would count as pairing.
+    """
+    x_eq = (equilibrium or {}).get("positions")
+    start = analysis.clustering_index(x_eq) if x_eq is not None and len(x_eq) >= 3 else math.nan
     if not frames or len(frames.get("time", ())) == 0 or frames["positions"].shape[1] < 3:
-        return math.nan, math.nan
-    x = frames["positions"]
-    return analysis.clustering_index(x[0]), analysis.clustering_index(x[-1])
+        return start, math.nan
+    return start, analysis.clustering_index(frames["positions"][-1])
 
 
 def analyze_run(h5_path, write=True, t_max=None) -> dict:
@@ -94,7 +99,7 @@ def analyze_run(h5_path, write=True, t_max=None) -> dict:
     res["temperature_start"] = float(T[0]) if len(T) else math.nan
     res["temperature_end"] = float(T[-1]) if len(T) else math.nan
     res["core_temperature_end"] = _core_temperature(run.frames, (run.equilibrium or {}).get("mass"), R)
-    res["clustering_start"], res["clustering_end"] = _clustering(run.frames)
+    res["clustering_equilibrium"], res["clustering_end"] = _clustering(run.equilibrium, run.frames)
     res["t_end"] = float(t[-1]) if len(t) else math.nan
     if write:
         try:
@@ -163,8 +168,8 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
     ]
     clustering = res.get("clustering_end", math.nan)
     if isinstance(clustering, (int, float)) and np.isfinite(clustering):
-        lines.append(f"paired particles (nearest neighbour within half the mean spacing): fraction {f('clustering_start', '{:.3f}')} "
-                     f"at the start of the free run, {clustering:.3f} at its end")
+        lines.append(f"paired particles (nearest neighbour within half the mean spacing): fraction {f('clustering_equilibrium', '{:.3f}')} "
+                     f"in the equilibrium drop, {clustering:.3f} at the end of the free run")
         if clustering > CLUSTERING_NOTE:
             lines.append(f"note: {clustering:.1%} of the particles have paired up by the end of the free run: the particle "
                          f"arrangement has collapsed locally and the figures above are not the liquid's. The cubic spline "
