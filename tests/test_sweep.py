@@ -1,6 +1,7 @@
 """Sweeps in local processes and on a Dask LocalCluster (loopback), with a failing run."""
 
 import csv
+import math
 import os
 import signal
 import subprocess
@@ -83,6 +84,15 @@ def test_bad_sweep_files(tmp_path):
     p.write_text('[sweep]\nname = "x"\n')
     with pytest.raises(config.ConfigError, match="no runs"):
         sweep.load_sweep(p)
+
+
+def test_paper_kernel_claim_is_not_judged_without_both_runs():
+    from vdwdrop.paper import _kernel_verdict
+
+    assert _kernel_verdict([0.0, 0.001], [0.4, 0.75]) == "holds here"
+    assert _kernel_verdict([0.0, 0.3], [0.0, 0.1]) == "does not hold here"
+    assert _kernel_verdict([0.0, 0.001], [math.nan]) == "is not judged: the cubic run failed or is missing"
+    assert _kernel_verdict([math.nan], [0.4]) == "is not judged: the hyperbolic run failed or is missing"
 
 
 def test_paper_claims_are_judged_from_the_table():

@@ -62,6 +62,16 @@ def _laplace(sizes, overrides, cache, log):
     return rows, analysis.laplace_fit(R, dp)
 
 
+def _kernel_verdict(hyperbolic, cubic):
+    """Verdict on 'the cubic spline clusters and the hyperbolic kernel does not' from the two runs'
+    clustering indices over their frames (NaN for a run that failed or is missing)."""
+    h, c = (np.asarray(x, dtype=float) for x in (hyperbolic, cubic))
+    for name, x in (("hyperbolic", h), ("cubic", c)):
+        if not np.isfinite(x).any():
+            return f"is not judged: the {name} run failed or is missing"
+    return "holds here" if np.nanmean(c) > np.nanmean(h) else "does not hold here"
+
+
 def _claims(table):
     """The paper's claims (physics.md section 8) against the grid; each with its evidence."""
     def val(lam, eta, key):
@@ -246,7 +256,7 @@ def reproduce(outdir, quick=False, workers=None, log=print) -> str:
               f"Clustering index (fraction of particles whose nearest neighbour is closer than half the mean "
               f"spacing), mean over the frames: hyperbolic {_fmt(float(np.nanmean(ci_h)))}, cubic "
               f"{_fmt(float(np.nanmean(ci_c)))}; the paper's claim that the cubic spline clusters and the hyperbolic "
-              f"kernel does not {'holds' if np.nanmean(ci_c) > np.nanmean(ci_h) else 'does not hold'} here.", "",
+              f"kernel does not {_kernel_verdict(ci_h, ci_c)}.", "",
               "![clustering](clustering.png)", ""]
     lines += [f"![{k}]({v})" for k, v in shape_figs.items()]
     lines += ["", "## Linear theory (λ0 = 1.2, η = 1)", "", lin_line, "",
