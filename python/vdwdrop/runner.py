@@ -175,8 +175,8 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
                          f"arrangement has collapsed locally and the figures above are not the liquid's. The cubic spline "
                          f"does this (the tensile instability); KGC with the continuity density does it with too little viscosity "
                          f"(eta = 0 at the default h/d0 = 1.8, eta = 0.1 at h/d0 = 2.5), where model.interface_relaxation "
-                         f"= 0.1 or, for small oscillations, model.density = \"normalised_summation\" holds it off (docs/validation.md, "
-                         f"\"Without viscosity, and at eta = 0.1\")")
+                         f"= 0.3 or, for small oscillations, model.density = \"normalised_summation\" "
+                         f"holds it off (docs/validation.md, \"The relaxation time\")")
     amplitude = res.get("amplitude", math.nan)
     fitted = isinstance(amplitude, (int, float)) and np.isfinite(amplitude)
     if fitted and abs(amplitude) > LINEAR_AMPLITUDE:
