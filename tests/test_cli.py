@@ -278,4 +278,3 @@ def test_summary_says_when_the_particles_pair_up():
     assert "note: 3.7% of the particles have paired up" in paired and "normalised_summation" in paired
     assert 0 < CLUSTERING_NOTE < 0.037
     assert "paired" not in summary_text({"period": 80.0, "amplitude": 0.18})  # a run file without frames
-
