@@ -10,8 +10,10 @@ it prints per drop and lambda0: the largest density (1/b = 2 is the van der Waal
 sits (r0 / R and polar angle before the shear, 90 degrees being the tips of the prolate drop), the
 relative change where r0 < R - 5 (mean and largest) and where r0 > R - 1.5 (largest), and the
 repulsive pressure p = rho k T / (1 - b rho) that the interior's mean change adds at the drop's mean
-temperature (k = 1). The lambda0 = 1 row gives the unsheared drop's largest density and the Laplace
-pressure sigma / R from the run's /analysis (its one-drop sigma and radius).
+temperature (k = 1), and how many particles the shear takes to 1/b or beyond. The lambda0 = 1 row
+gives the unsheared drop's largest density and the Laplace pressure sigma / R from the run's /analysis
+(its one-drop sigma and radius). A run file's kernel, h and b come from its configuration; --h and
+--b set them for files without one and for --smooth (the hyperbolic kernel).
 
 With --smooth D0 the drops are instead square lattices of spacing D0 whose masses follow a smooth
 profile rho(r) = rho_b (1 - tanh((r - R) / w)) / 2 (--profile R,w,rho_b), a drop without the particle
@@ -23,6 +25,7 @@ shear and the largest relative change where the unsheared density exceeds 0.9 rh
 """
 
 import argparse
+import json
 
 import h5py
 import numpy as np
@@ -67,8 +70,10 @@ def main():
     ap.add_argument("--smooth", help="comma-separated lattice spacings: smooth-profile drops instead of run files")
     ap.add_argument("--profile", default="19.8,0.8,1.9", help="R,w,rho_b of the smooth profile")
     ap.add_argument("--ratios", default="2,3,4,5", help="comma-separated aspect ratios lambda0")
-    ap.add_argument("--h", type=float, default=1.35, help="smoothing length of the hyperbolic kernel")
-    ap.add_argument("--b", type=float, default=0.5, help="excluded volume b of the van der Waals pressure")
+    ap.add_argument("--h", type=float, default=1.35,
+                    help="smoothing length where the run file has no configuration, and for --smooth")
+    ap.add_argument("--b", type=float, default=0.5,
+                    help="excluded volume b of the van der Waals pressure where the run file has no configuration")
     a = ap.parse_args()
     if not a.runs and not a.smooth:
         ap.error("give run files or --smooth")
@@ -86,13 +91,16 @@ def main():
                       f"{(rho / base - 1)[dense].max():+.4f}")
         return
     print("drop | N | lambda0 | largest density | at r0/R, angle | interior mean / largest change | "
-          "surface largest change | interior pressure added")
+          "surface largest change | interior pressure added | particles at 1/b or beyond")
     for path in a.runs:
         with h5py.File(path, "r") as f:
             x0 = f["equilibrium/positions"][:]
             m = f["equilibrium/mass"][:]
             T = float(f["equilibrium/temperature"][:].mean())
             laplace = float(f["analysis"].attrs["sigma_laplace"]) / float(f["analysis"].attrs["radius"])
+            model = json.loads(f.attrs.get("config_json", "{}")).get("model", {})
+        kernel = vdwdrop.Kernel(model.get("kernel", "hyperbolic"), float(model.get("h", a.h)))
+        b = float(model.get("beta", a.b))
         c = x0.mean(axis=0)
         r0 = np.linalg.norm(x0 - c, axis=1)
         R = float(r0.max())
@@ -102,16 +110,17 @@ def main():
         rho_in = float(base[interior].mean())
 
         def pressure(rho):
-            return rho * T / (1 - a.b * rho)
+            return rho * T / (1 - b * rho)
 
-        print(f"{path} | {len(x0)} | 1 | {base.max():.4f} | | | | (sigma/R = {laplace:.3f})")
+        print(f"{path} | {len(x0)} | 1 | {base.max():.4f} | | | | (sigma/R = {laplace:.3f}) | {int((base * b >= 1).sum())}")
         for ratio in (float(v) for v in a.ratios.split(",")):
             rho = normalised_sum(sheared(x0, c, ratio), m, kernel)
             change = rho / base - 1
             k = int(np.argmax(rho))
             print(f"{path} | {len(x0)} | {ratio:g} | {rho[k]:.4f} | {r0[k] / R:.3f}, {angle[k]:.0f} | "
                   f"{change[interior].mean():+.4f} / {change[interior].max():+.4f} | {change[surface].max():+.4f} | "
-                  f"{pressure(rho_in * (1 + change[interior].mean())) - pressure(rho_in):.3f}")
+                  f"{pressure(rho_in * (1 + change[interior].mean())) - pressure(rho_in):.3f} | "
+                  f"{int((rho * b >= 1).sum())}")
 
 
 if __name__ == "__main__":

@@ -86,13 +86,15 @@ def test_bad_sweep_files(tmp_path):
         sweep.load_sweep(p)
 
 
-def test_paper_kernel_claim_is_not_judged_without_both_runs():
+def test_paper_kernel_claim_is_judged_at_rest_and_at_the_end():
     from vdwdrop.paper import _kernel_verdict
 
+    # (equilibrium drop, end of the free run) for each kernel
     assert _kernel_verdict([0.0, 0.001], [0.4, 0.75]) == "holds here"
     assert _kernel_verdict([0.0, 0.3], [0.0, 0.1]) == "does not hold here"
-    assert _kernel_verdict([0.0, 0.001], [math.nan]) == "is not judged: the cubic run failed or is missing"
-    assert _kernel_verdict([math.nan], [0.4]) == "is not judged: the hyperbolic run failed or is missing"
+    assert _kernel_verdict([0.0, 0.3], [0.2, 0.1]) == "holds in part here"
+    assert _kernel_verdict([0.0, 0.001], [math.nan, math.nan]) == "is not judged: the cubic run failed or is missing"
+    assert _kernel_verdict([math.nan, math.nan], [0.4, 0.7]) == "is not judged: the hyperbolic run failed or is missing"
 
 
 def test_paper_claims_are_judged_from_the_table():

@@ -19,6 +19,7 @@ from . import analysis, theory
 from .config import load_config
 from .experiment import equilibrate
 from .io import RunFile
+from .runner import _clustering
 from .sweep import run_id, run_sweep
 
 __all__ = ["reproduce"]
@@ -63,13 +64,16 @@ def _laplace(sizes, overrides, cache, log):
 
 
 def _kernel_verdict(hyperbolic, cubic):
-    """Verdict on 'the cubic spline clusters and the hyperbolic kernel does not' from the two runs'
-    clustering indices over their frames (NaN for a run that failed or is missing)."""
+    """Verdict on 'the cubic spline clusters and the hyperbolic kernel does not' from each run's
+    clustering indices (equilibrium drop, end of the free run; NaN for a run that failed or is missing)."""
     h, c = (np.asarray(x, dtype=float) for x in (hyperbolic, cubic))
     for name, x in (("hyperbolic", h), ("cubic", c)):
         if not np.isfinite(x).any():
             return f"is not judged: the {name} run failed or is missing"
-    return "holds here" if np.nanmean(c) > np.nanmean(h) else "does not hold here"
+    ok = [a > b for a, b in zip(c, h) if np.isfinite(a) and np.isfinite(b)]
+    if not ok:
+        return "is not judged: the two runs have no index in common"
+    return "holds here" if all(ok) else ("does not hold here" if not any(ok) else "holds in part here")
 
 
 def _claims(table):
@@ -179,7 +183,7 @@ def reproduce(outdir, quick=False, workers=None, log=print) -> str:
             continue
         run = RunFile(path)
         ci = [analysis.clustering_index(x) for x in run.frames["positions"]]
-        clus[label] = (run.frames["time"], np.array(ci))
+        clus[label] = _clustering(run.equilibrium, run.frames)
         ax1.plot(run.frames["time"], ci, label=label)
         ax2.hist(analysis.nearest_neighbour_distances(run.frames["positions"][-1]), bins=60, histtype="step", label=label)
     ax1.set_xlabel("t")
@@ -250,13 +254,15 @@ def reproduce(outdir, quick=False, workers=None, log=print) -> str:
     lines += ["", "![eta 1](fig4_lambda_eta1.png)", "", "![eta 0.1](fig5_lambda_eta0.1.png)", "",
               "## Claims of the paper", "", "| claim | evidence | verdict |", "|---|---|---|"]
     lines += [f"| {c} | {e} | {v} |" for c, e, v in _claims(table)]
-    ci_h = clus.get("hyperbolic", (None, np.array([math.nan])))[1]
-    ci_c = clus.get("cubic", (None, np.array([math.nan])))[1]
+    ci_h = clus.get("hyperbolic", (math.nan, math.nan))
+    ci_c = clus.get("cubic", (math.nan, math.nan))
     lines += ["", "## Kernels: cubic spline (Fig. 2) against hyperbolic (Fig. 3)", "",
               f"Clustering index (fraction of particles whose nearest neighbour is closer than half the mean "
-              f"spacing), mean over the frames: hyperbolic {_fmt(float(np.nanmean(ci_h)))}, cubic "
-              f"{_fmt(float(np.nanmean(ci_c)))}; the paper's claim that the cubic spline clusters and the hyperbolic "
-              f"kernel does not {_kernel_verdict(ci_h, ci_c)}.", "",
+              f"spacing) of the equilibrium drop: hyperbolic {_fmt(ci_h[0])}, cubic {_fmt(ci_c[0])}; at the end "
+              f"of the free run: hyperbolic {_fmt(ci_h[1])}, cubic {_fmt(ci_c[1])}. (Right after the shear the "
+              f"index counts the minor axis's halved spacing, not pairing: it is read at rest and at the end.) "
+              f"The paper's claim that the cubic spline clusters and the hyperbolic kernel does not "
+              f"{_kernel_verdict(ci_h, ci_c)}.", "",
               "![clustering](clustering.png)", ""]
     lines += [f"![{k}]({v})" for k, v in shape_figs.items()]
     lines += ["", "## Linear theory (λ0 = 1.2, η = 1)", "", lin_line, "",
