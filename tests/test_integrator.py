@@ -111,6 +111,33 @@ def test_full_kgc_leaves_an_area_keeping_shear_without_shear_stress(drop_factory
         assert abs(full) < 0.03 * plain
 
 
+def _strain_flow_power_ratio(radius, d0=0.75, rate=0.01):
+    """The scheme's viscous power on the strain u = rate (x, -y) of a round lattice patch, over the
+    continuum's 4 eta rate^2 A (tau = 2 eta G, tau:grad u = 4 eta rate^2; A = N d0^2)."""
+    g = (np.arange(int(2 * radius / d0) + 2) - (int(2 * radius / d0) + 1) / 2) * d0
+    x = np.stack(np.meshgrid(g, g), axis=-1).reshape(-1, 2)
+    x = x[np.linalg.norm(x, axis=1) < radius]
+    m, u = np.full(len(x), 1.0), rate * x * np.array([1.0, -1.0])
+
+    def acc(eta):
+        d = vdwdrop.Drop(x, velocities=u, temperature=0.2, mass=m, density=np.full(len(x), 1 / d0**2))
+        return np.asarray(vdwdrop.Integrator(d, eta=eta, zeta=0.1 * eta).derivatives()[0])
+
+    power = -float((m[:, None] * u * (acc(1.0) - acc(0.0))).sum())
+    return power / (4 * rate**2 * len(x) * d0**2)
+
+
+def test_viscous_power_on_a_strain_flow_tends_to_the_continuum_as_one_over_r():
+    # The damping of a drop's l = 2 oscillation is this power over four times the flow's kinetic
+    # energy (scripts/viscous_rate.py). Inside, the corrected velocity gradient of a linear field is
+    # exact, so the power falls short of the continuum's only in a surface layer of fixed width w,
+    # by 2 w / R: (1 - ratio) R is the same for both sizes and 2 w lies within h (1.35).
+    small, large = _strain_flow_power_ratio(8.0), _strain_flow_power_ratio(12.0)
+    assert 0 < 1 - large < 1 - small
+    assert (1 - small) * 8.0 == pytest.approx((1 - large) * 12.0, rel=0.05)
+    assert 0 < (1 - large) * 12.0 < 1.35
+
+
 def test_kgc_cohesive_conserves_momentum_and_energy(drop_factory):
     # A sheared, jittered lattice collapsing under cohesion: the corrected cohesive pair force is
     # antisymmetric, and its work beside the plain gradient's goes into the thermal energy, so the
