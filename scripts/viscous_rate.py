@@ -10,8 +10,7 @@ weighted mean, sum P / (4 sum K) over the frames, beside the run's fitted dampin
 mode (/analysis). The l = 2 mode's own flow is the strain u = G x (G symmetric and traceless, fitted to
 the velocities about the centre of mass, weighted by mass); its gamma_v is the scheme's viscous power on
 that flow alone over 4 K_mode, which for an exact strain flow is 4 nu / R^2 (nu = eta / rho). The
-kinetic energy besides the mode's, K - K_mode, is the motion on other scales; its part that follows the
-mode, beta K_mode (a least-squares fit with a quadratic trend in t), would add beta to the mode's inertia. The thermal velocities add to K and to P alike; at rest they carry K ~ 0.03 (N = 2500).
+kinetic energy besides the mode's, K - K_mode, is the motion on other scales. The thermal velocities add to K and to P alike; at rest they carry K ~ 0.03 (N = 2500).
 
     .venv/bin/python scripts/viscous_rate.py RUN.h5 [--t-min 0]
 """
@@ -36,7 +35,7 @@ def main():
     print(f"run: eta = {kwargs['eta']:g}, zeta = {kwargs['zeta']:g}")
     print("| t | K | viscous power P | gamma_v = P / 4K | mode's K | mode's gamma_v |\n|---|---|---|---|---|---|")
     P_sum = K_sum = Pm_sum = Km_sum = 0.0
-    background, times, modal = [], [], []
+    background = []
     for k, t in enumerate(frames["time"]):
         if t < args.t_min or k == 0:
             continue
@@ -62,8 +61,6 @@ def main():
         power_mode = -float((m[:, None] * u_mode * (acc_m - acc_m0)).sum())
         Pm_sum, Km_sum = Pm_sum + power_mode, Km_sum + K_mode
         background.append(K - K_mode)
-        times.append(t)
-        modal.append(K_mode)
         print(f"| {t:.0f} | {K:.4f} | {power:.4e} | {power / (4 * K):.5f} | {K_mode:.4f} | {power_mode / (4 * K_mode):.5f} |")
     a = run.analysis
     R = float(a.get("radius", np.nan))
@@ -73,13 +70,6 @@ def main():
           f"exact viscous mode {a.get('mode_damping', np.nan):.5f}; kinetic energy besides the mode's, K - K_mode: "
           f"mean {np.mean(background[len(background) // 2:]):.3f} over the second half of the frames, "
           f"{np.mean(background[len(background) // 2:]) / len(m):.2e} per particle")
-    # the share of K - K_mode that follows the mode (extra inertia): K - K_mode = b0 + b1 t + b2 t^2 + beta K_mode
-    t, Km, rest = np.array(times), np.array(modal), np.array(background)
-    A = np.c_[np.ones_like(t), t, t * t, Km]
-    coef = np.linalg.lstsq(A, rest, rcond=None)[0]
-    resid = rest - A @ coef
-    err = np.sqrt((resid**2).sum() / max(len(t) - 4, 1) * np.linalg.inv(A.T @ A)[3, 3])
-    print(f"kinetic energy besides the mode's that follows it: beta = {coef[3]:.3f} +- {err:.3f} of K_mode")
 
 
 if __name__ == "__main__":
