@@ -11,6 +11,10 @@ moved by w_i (rho^N_i(e) - rho^N_i(0)), rho^N the normalised summation density o
 w_i the relaxation's interface weight (the limit the relaxation reaches when it is fast against the
 period; physics.md section 4). Compare with the run's /analysis: sigma_laplace (p_in R),
 sigma_from_frequency (Rayleigh's omega^2 rho R^3 / 6 on the measured frequency) and sigma_from_mode.
+The continuity rows assume the run's free run used the continuity density (the default); for a run
+with a summed density only the "summed" row applies. The adiabatic row lets the temperature follow the
+work term with neither conduction nor viscous heating: a bound, as conduction evens the temperature
+across the interface (about 2 wide) in rho c w^2 / kappa ~ 1.5, short against a period.
 
     .venv/bin/python scripts/mode_stiffness.py RUN.h5 [--strain 0.005]
 """
@@ -65,7 +69,7 @@ def main():
     s_rho = (summed(sheared[0]) - summed(sheared[1])) / (2 * e)
     still = vdwdrop.Integrator(vdwdrop.Drop(x0, velocities=direction, mass=m, temperature=T0, density=rho0),
                                **{**kw, "interface_relaxation": 0.0})
-    _, c_rho, c_T = (np.asarray(v) for v in still.derivatives())
+    c_rho = np.asarray(still.derivatives()[1])
     # the work term's response without the heat conduction and the viscous heating (adiabatic)
     c_T = np.asarray(vdwdrop.Integrator(vdwdrop.Drop(x0, velocities=direction, mass=m, temperature=T0, density=rho0),
                                         **{**kw, "interface_relaxation": 0.0, "kappa": 0.0, "eta": 0.0,
@@ -102,6 +106,7 @@ def main():
     print(f"run: sigma_laplace {a.get('sigma_laplace', np.nan):.4f}, sigma_from_frequency "
           f"{a.get('sigma_from_frequency', np.nan):.4f}, sigma_from_mode {a.get('sigma_from_mode', np.nan):.4f}, "
           f"period {a.get('period', np.nan):.2f}, damping {a.get('damping', np.nan):.5f}")
+
 
 if __name__ == "__main__":
     main()

@@ -13,14 +13,15 @@ repulsive pressure p = rho k T / (1 - b rho) that the interior's mean change add
 temperature (k = 1), and how many particles the shear takes to 1/b or beyond. The lambda0 = 1 row
 gives the unsheared drop's largest density and the Laplace pressure sigma / R from the run's /analysis
 (its one-drop sigma and radius). A run file's kernel, h and b come from its configuration; --h and
---b set them for files without one and for --smooth (the hyperbolic kernel).
+--b set them for files without one and for --smooth (the hyperbolic kernel). --particles prints
+the named particles' densities before and after each shear.
 
 With --smooth D0 the drops are instead square lattices of spacing D0 whose masses follow a smooth
 profile rho(r) = rho_b (1 - tanh((r - R) / w)) / 2 (--profile R,w,rho_b), a drop without the particle
 arrangement of an equilibrium surface; for each it prints the largest density before and after the
 shear and the largest relative change where the unsheared density exceeds 0.9 rho_b.
 
-    .venv/bin/python scripts/shear_density.py RUN.h5 [RUN.h5 ...] [--ratios 2,3,4,5] [--h 1.35] [--b 0.5]
+    .venv/bin/python scripts/shear_density.py RUN.h5 [RUN.h5 ...] [--ratios 2,3,4,5] [--h 1.35] [--b 0.5] [--particles 27]
     .venv/bin/python scripts/shear_density.py --smooth 0.3,0.2 [--profile 19.8,0.8,1.9] [--ratios 4]
 """
 
@@ -72,6 +73,8 @@ def main():
     ap.add_argument("--ratios", default="2,3,4,5", help="comma-separated aspect ratios lambda0")
     ap.add_argument("--h", type=float, default=1.35,
                     help="smoothing length where the run file has no configuration, and for --smooth")
+    ap.add_argument("--particles", default="",
+                    help="comma-separated particle indices whose density before and after each shear is printed")
     ap.add_argument("--b", type=float, default=0.5,
                     help="excluded volume b of the van der Waals pressure where the run file has no configuration")
     a = ap.parse_args()
@@ -121,6 +124,8 @@ def main():
                   f"{change[interior].mean():+.4f} / {change[interior].max():+.4f} | {change[surface].max():+.4f} | "
                   f"{pressure(rho_in * (1 + change[interior].mean())) - pressure(rho_in):.3f} | "
                   f"{int((rho * b >= 1).sum())}")
+            for i in (int(v) for v in a.particles.split(",") if v):
+                print(f"    particle {i}: {base[i]:.4f} -> {rho[i]:.4f} at r0/R = {r0[i] / R:.3f}, angle {angle[i]:.0f}")
 
 
 if __name__ == "__main__":

@@ -1,16 +1,20 @@
-"""The damping rate that the viscous terms' power implies, frame by frame, against the measured one.
+"""The viscous drain on a run's l = 2 mode, frame by frame, against its fitted damping.
 
-For a weakly damped mode x'' + 2 gamma x' + omega^2 x = 0 the energy E = K + U decays as
-dE/dt = -4 gamma K, K the kinetic energy. So at each particle frame of a run the scheme's viscous
-power P = -sum_i m_i u_i . (a_i - a_i^inviscid) (the run's eta and zeta against eta = zeta = 0, the
-other terms unchanged) gives gamma_v = P / (4 K), with K = 1/2 sum_i m_i |u_i - u_cm|^2. Where the
-viscous terms alone damp the oscillation, gamma_v equals the fitted damping; where gamma_v exceeds
-it, something else feeds the oscillation at the difference. The last line gives the kinetic-energy
-weighted mean, sum P / (4 sum K) over the frames, beside the run's fitted damping and its exact viscous
-mode (/analysis). The l = 2 mode's own flow is the strain u = G x (G symmetric and traceless, fitted to
-the velocities about the centre of mass, weighted by mass); its gamma_v is the scheme's viscous power on
-that flow alone over 4 K_mode, which for an exact strain flow is 4 nu / R^2 (nu = eta / rho). The
-kinetic energy besides the mode's, K - K_mode, is the motion on other scales. The thermal velocities add to K and to P alike; at rest they carry K ~ 0.03 (N = 2500).
+The l = 2 mode's flow is the strain u_mode = c1 (x, -y) + c2 (y, x) about the centre of mass that fits
+the velocities best (mass-weighted least squares), with kinetic energy K_mode. A weakly damped mode
+loses energy at dE/dt = -4 gamma K_mode, so at each particle frame the viscous force of the whole
+flow, a_visc = a - a(eta = zeta = 0) with the other terms unchanged, gives the mode's viscous rate
+
+    gamma_on = -sum_i m_i u_mode,i . a_visc,i / (4 K_mode),
+
+the work that viscosity does on the mode. Where the viscous terms alone damp the mode, gamma_on is
+its fitted damping; where the fitted damping is smaller, something else feeds the mode at the
+difference. Beside it, gamma_self evaluates the viscous force of the strain flow alone: for an
+exact strain flow 4 nu / R^2 (nu = eta / rho); the flow besides the strain (at the free surface the
+exact mode's vorticity layer) makes gamma_on differ from it. The last lines give the kinetic-energy
+weighted means over the frames (sum P / (4 sum K_mode)), the run's fitted damping and exact viscous
+mode (/analysis), and the kinetic energy besides the mode's, K - K_mode (motion on other scales),
+over the second half of the frames.
 
     .venv/bin/python scripts/viscous_rate.py RUN.h5 [--t-min 0]
 """
@@ -24,52 +28,55 @@ from vdwdrop import config
 from vdwdrop.io import RunFile
 
 
+def strain_fit(x, w, m):
+    """The mass-weighted best fit of w by c1 (x, -y) + c2 (y, x): the symmetric traceless strain."""
+    basis = (x * np.array([1.0, -1.0]), x[:, ::-1])
+    A = np.array([[np.sum(m[:, None] * bi * bj) for bj in basis] for bi in basis])
+    c = np.linalg.solve(A, [np.sum(m[:, None] * bi * w) for bi in basis])
+    return c[0] * basis[0] + c[1] * basis[1]
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("run", help="a run file with particle frames")
-    p.add_argument("--t-min", type=float, default=0.0, help="first frame time to use (the shear's first frames excluded)")
+    p.add_argument("--t-min", type=float, default=0.0, help="first frame time to use (the first frame is never used)")
     args = p.parse_args()
     run = RunFile(args.run)
     kwargs = config.integrator_kwargs(run.config)
     frames, m = run.frames, np.asarray(run.equilibrium["mass"])
+
+    def viscous_acceleration(k, u):
+        def acc(extra):
+            drop = vdwdrop.Drop(frames["positions"][k], velocities=u, temperature=frames["temperature"][k],
+                                mass=m, density=frames["density"][k])
+            return np.asarray(vdwdrop.Integrator(drop, **{**kwargs, **extra}).derivatives()[0])
+        return acc({}) - acc({"eta": 0.0, "zeta": 0.0})
+
     print(f"run: eta = {kwargs['eta']:g}, zeta = {kwargs['zeta']:g}")
-    print("| t | K | viscous power P | gamma_v = P / 4K | mode's K | mode's gamma_v |\n|---|---|---|---|---|---|")
-    P_sum = K_sum = Pm_sum = Km_sum = 0.0
+    print("| t | K | K_mode | gamma_on | gamma_self |\n|---|---|---|---|---|")
+    on_sum = self_sum = Km_sum = 0.0
     background = []
     for k, t in enumerate(frames["time"]):
         if t < args.t_min or k == 0:
             continue
-        drop = vdwdrop.Drop(frames["positions"][k], velocities=frames["velocities"][k],
-                            temperature=frames["temperature"][k], mass=m, density=frames["density"][k])
-        u = np.asarray(drop.velocities)
-        acc = np.asarray(vdwdrop.Integrator(drop, **kwargs).derivatives()[0])
-        acc0 = np.asarray(vdwdrop.Integrator(drop, **{**kwargs, "eta": 0.0, "zeta": 0.0}).derivatives()[0])
-        power = -float((m[:, None] * u * (acc - acc0)).sum())
-        w = u - (m[:, None] * u).sum(axis=0) / m.sum()
-        K = 0.5 * float((m[:, None] * w**2).sum())
-        P_sum, K_sum = P_sum + power, K_sum + K
-        # the l = 2 mode's flow: the strain u = G x (G symmetric, traceless) that fits the velocities best
+        u = np.asarray(frames["velocities"][k])
         x = frames["positions"][k] - (m[:, None] * frames["positions"][k]).sum(axis=0) / m.sum()
-        G = np.linalg.lstsq(np.sqrt(m)[:, None] * x, np.sqrt(m)[:, None] * w, rcond=None)[0].T
-        G = 0.5 * (G + G.T) - 0.5 * np.trace(G) * np.eye(2)
-        u_mode = x @ G.T
+        w = u - (m[:, None] * u).sum(axis=0) / m.sum()
+        u_mode = strain_fit(x, w, m)
+        K = 0.5 * float((m[:, None] * w**2).sum())
         K_mode = 0.5 * float((m[:, None] * u_mode**2).sum())
-        mode = vdwdrop.Drop(frames["positions"][k], velocities=u_mode, temperature=frames["temperature"][k],
-                            mass=m, density=frames["density"][k])
-        acc_m = np.asarray(vdwdrop.Integrator(mode, **kwargs).derivatives()[0])
-        acc_m0 = np.asarray(vdwdrop.Integrator(mode, **{**kwargs, "eta": 0.0, "zeta": 0.0}).derivatives()[0])
-        power_mode = -float((m[:, None] * u_mode * (acc_m - acc_m0)).sum())
-        Pm_sum, Km_sum = Pm_sum + power_mode, Km_sum + K_mode
+        on = -float((m[:, None] * u_mode * viscous_acceleration(k, u)).sum())
+        own = -float((m[:, None] * u_mode * viscous_acceleration(k, u_mode)).sum())
+        on_sum, self_sum, Km_sum = on_sum + on, self_sum + own, Km_sum + K_mode
         background.append(K - K_mode)
-        print(f"| {t:.0f} | {K:.4f} | {power:.4e} | {power / (4 * K):.5f} | {K_mode:.4f} | {power_mode / (4 * K_mode):.5f} |")
+        print(f"| {t:.0f} | {K:.4f} | {K_mode:.4f} | {on / (4 * K_mode):.6f} | {own / (4 * K_mode):.6f} |")
     a = run.analysis
-    R = float(a.get("radius", np.nan))
-    rho = float(a.get("interior_density", np.nan))
-    print(f"kinetic-energy weighted gamma_v = {P_sum / (4 * K_sum):.5f}, the mode's alone {Pm_sum / (4 * Km_sum):.5f} "
-          f"(4 nu / R^2 = {4 * kwargs['eta'] / rho / R**2:.5f}); fitted damping {a.get('damping', np.nan):.5f}, "
-          f"exact viscous mode {a.get('mode_damping', np.nan):.5f}; kinetic energy besides the mode's, K - K_mode: "
-          f"mean {np.mean(background[len(background) // 2:]):.3f} over the second half of the frames, "
-          f"{np.mean(background[len(background) // 2:]) / len(m):.2e} per particle")
+    R, rho = float(a.get("radius", np.nan)), float(a.get("interior_density", np.nan))
+    rest = np.mean(background[len(background) // 2:])
+    print(f"weighted: gamma_on = {on_sum / (4 * Km_sum):.6f}, gamma_self = {self_sum / (4 * Km_sum):.6f} "
+          f"(4 nu / R^2 = {4 * kwargs['eta'] / rho / R**2:.6f})")
+    print(f"run: fitted damping {a.get('damping', np.nan):.6f}, exact viscous mode {a.get('mode_damping', np.nan):.6f}; "
+          f"K - K_mode {rest:.3f} ({rest / len(m):.2e} per particle) over the second half of the frames")
 
 
 if __name__ == "__main__":

@@ -19,7 +19,7 @@ from . import analysis, theory
 from .config import load_config
 from .experiment import equilibrate
 from .io import RunFile
-from .runner import _clustering
+from .runner import clustering_at_rest_and_end
 from .sweep import run_id, run_sweep
 
 __all__ = ["reproduce"]
@@ -183,7 +183,7 @@ def reproduce(outdir, quick=False, workers=None, log=print) -> str:
             continue
         run = RunFile(path)
         ci = [analysis.clustering_index(x) for x in run.frames["positions"]]
-        clus[label] = _clustering(run.equilibrium, run.frames)
+        clus[label] = clustering_at_rest_and_end(run.equilibrium, run.frames)
         ax1.plot(run.frames["time"], ci, label=label)
         ax2.hist(analysis.nearest_neighbour_distances(run.frames["positions"][-1]), bins=60, histtype="step", label=label)
     ax1.set_xlabel("t")

@@ -27,7 +27,7 @@ def _core_temperature(frames, mass, radius) -> float:
     return float((mass[inside] * T[inside]).sum() / mass[inside].sum()) if inside.any() else math.nan
 
 
-def _clustering(equilibrium, frames) -> tuple[float, float]:
+def clustering_at_rest_and_end(equilibrium, frames) -> tuple[float, float]:
     """analysis.clustering_index of the equilibrium drop and of the free run's last frame (NaN where absent).
 
     The equilibrium drop, not the first frame: the shear halves the minor axis's spacing at
@@ -99,7 +99,7 @@ def analyze_run(h5_path, write=True, t_max=None) -> dict:
     res["temperature_start"] = float(T[0]) if len(T) else math.nan
     res["temperature_end"] = float(T[-1]) if len(T) else math.nan
     res["core_temperature_end"] = _core_temperature(run.frames, (run.equilibrium or {}).get("mass"), R)
-    res["clustering_equilibrium"], res["clustering_end"] = _clustering(run.equilibrium, run.frames)
+    res["clustering_equilibrium"], res["clustering_end"] = clustering_at_rest_and_end(run.equilibrium, run.frames)
     res["t_end"] = float(t[-1]) if len(t) else math.nan
     if write:
         try:
