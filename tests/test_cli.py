@@ -141,9 +141,14 @@ def test_run_from_the_equilibrium_drop_of_another_run(run_dir, tmp_path, capsys)
         assert np.array_equal(a["equilibrium/positions"][()], b["equilibrium/positions"][()])
         assert b["equilibrium"].attrs["initial_from"] == str((run_dir / "run.h5").resolve())
     capsys.readouterr()
-    bad = ["run", "-q", "-o", str(tmp_path / "bad"), "--initial", str(run_dir / "run.h5"), "--set", "drop.nx=10"]
-    assert cli.main(bad) == 2
-    assert "initial" in capsys.readouterr().err
+    # a drop other than the configuration's is refused, naming the setting
+    for setting, name in (("drop.nx=10", "drop.nx"), ("drop.mass=0.25", "drop.mass"), ("drop.spacing=0.8", "drop.spacing")):
+        bad = ["run", "-q", "-o", str(tmp_path / "bad"), "--initial", str(run_dir / "run.h5")]
+        for s in SMALL + [setting]:
+            bad += ["--set", s]
+        assert cli.main(bad) == 2
+        err = capsys.readouterr().err
+        assert "initial" in err and name in err
 
 
 def test_equilibrium_is_cached(tmp_path):

@@ -131,7 +131,8 @@ def build_parser():
     r.add_argument("--resume", metavar="OUTDIR", help="continue the run in OUTDIR from its last checkpoint")
     r.add_argument("--initial", metavar="RUN.h5",
                    help="start from the equilibrium drop stored in this run file instead of equilibrating "
-                        "(same drop, other model or experiment settings: a time-step study, another eta)")
+                        "(same drop, other model or experiment settings: a time-step study, another eta); "
+                        "the drop.* settings must be those of the run that made it")
     r.set_defaults(func=_cmd_run)
 
     a = sub.add_parser("analyze", help="fit lambda(t) of a run file and print the summary")

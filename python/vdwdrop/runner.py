@@ -222,13 +222,29 @@ def _equilibrium_drop(run, path):
                 density=eq["density"])
 
 
-def load_initial_drop(path):
-    """The equilibrium drop of a run file (its /equilibrium group) and its info, for ``initial=``."""
+def load_initial_drop(path, drop_config=None):
+    """The equilibrium drop of a run file (its /equilibrium group) and its info, for ``initial=``.
+
+    With ``drop_config`` (a configuration's [drop] table) the drop must be the one it describes:
+    drop.nx * drop.ny particles of mass drop.mass, made at drop.spacing (where the file records
+    it), so that the new run's configuration describes the drop it runs.
+    """
     run = RunFile(path)
     try:
         drop = _equilibrium_drop(run, path)
     except ValueError as err:
         raise ValueError(f"initial: {err}") from None
+    if drop_config is not None:
+        n = drop_config["nx"] * drop_config["ny"]
+        if len(drop) != n:
+            raise ValueError(f"initial: {path} holds {len(drop)} particles, the configuration drop.nx * drop.ny = {n}")
+        mass, stored = np.asarray(drop.mass), (run.config or {}).get("drop", {})
+        if not np.allclose(mass, drop_config["mass"], rtol=1e-9, atol=0.0):
+            raise ValueError(f"initial: {path} holds particles of mass {mass.mean():g}, the configuration drop.mass = "
+                             f"{drop_config['mass']:g}; give the drop settings of the run that made it")
+        if "spacing" in stored and not math.isclose(stored["spacing"], drop_config["spacing"], rel_tol=1e-9):
+            raise ValueError(f"initial: {path} was made at drop.spacing = {stored['spacing']:g}, the configuration "
+                             f"drop.spacing = {drop_config['spacing']:g}; give the drop settings of the run that made it")
     info = dict(run.equilibrium_info)
     info.update(cached=False, initial_from=os.path.abspath(path))
     return drop, info
@@ -252,7 +268,7 @@ def run_experiment(cfg, outdir, *, progress=True, log=print, stop=None, resume=F
     A checkpoint ``outdir/checkpoint.h5`` is kept while the free run is under way (removed when it
     completes). ``resume=True`` continues from it, with the configuration stored there (``cfg`` may
     then only change output.threads). ``initial`` (a run file) starts from the equilibrium drop
-    stored there instead of equilibrating; its particle count must be drop.nx * drop.ny. ``stop``
+    stored there instead of equilibrating; it must be the drop that cfg's [drop] describes. ``stop``
     is polled between chunks: when it returns True the run checkpoints, closes its file as
     'interrupted' and returns.
     """
@@ -274,10 +290,7 @@ def run_experiment(cfg, outdir, *, progress=True, log=print, stop=None, resume=F
     name = cfg["output"]["name"]
     h5 = os.path.join(outdir, f"{name}.h5")
     if ck is None and initial is not None:
-        drop, info = load_initial_drop(initial)
-        n = cfg["drop"]["nx"] * cfg["drop"]["ny"]
-        if len(drop) != n:
-            raise ValueError(f"initial: {initial} holds {len(drop)} particles, the configuration drop.nx * drop.ny = {n}")
+        drop, info = load_initial_drop(initial, cfg["drop"])
         info = with_interior_pressures(drop, cfg, info)
     elif ck is None:
         drop, info = equilibrate(cfg, progress=progress, stop=stop)
