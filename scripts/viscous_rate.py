@@ -10,7 +10,7 @@ flow, a_visc = a - a(eta = zeta = 0) with the other terms unchanged, gives the m
 the work that viscosity does on the mode. Where the viscous terms alone damp the mode, gamma_on is
 its fitted damping; where the fitted damping is smaller, something else feeds the mode at the
 difference. Beside it, gamma_self evaluates the viscous force of the strain flow alone: for an
-exact strain flow 4 nu / R^2 (nu = eta / rho); the flow besides the strain (at the free surface the
+exact strain flow 4 nu / R^2 (nu = eta / rho); the flow besides the strain (among it, at the free surface, the
 exact mode's vorticity layer) makes gamma_on differ from it. The last lines give the kinetic-energy
 weighted means over the frames (sum P / (4 sum K_mode)), the run's fitted damping and exact viscous
 mode (/analysis), and the kinetic energy besides the mode's, K - K_mode (motion on other scales),

@@ -120,8 +120,8 @@ LINEAR_AMPLITUDE = 0.25
 RIGID_H_OVER_D0 = 3.6
 # Fraction of the particles paired up at the end of the free run (analysis.clustering_index: nearest
 # neighbour within half the mean spacing) above which the summary says so: 0 in a liquid drop, 0.04
-# for the default scheme at eta = 0.1 and h/d0 = 2.5 (docs/validation.md, "Without viscosity, and
-# at eta = 0.1").
+# for the default scheme at eta = 0.1 and h/d0 = 2.5, 0.21 at h/d0 = 3.6 (docs/validation.md, "Without
+# viscosity, and at eta = 0.1").
 CLUSTERING_NOTE = 0.01
 # The default (KGC) scheme's small-amplitude damping falls short of the exact normal mode's by about
 # this rate at N >= 2500 (0.00014-0.00025; its numerical gain without viscosity is 0.0001 at N = 2500;
@@ -174,9 +174,9 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
             lines.append(f"note: {clustering:.1%} of the particles have paired up by the end of the free run: the particle "
                          f"arrangement has collapsed locally and the figures above are not the liquid's. The cubic spline "
                          f"does this (the tensile instability); KGC with the continuity density does it with too little viscosity "
-                         f"(eta = 0 at the default h/d0 = 1.8, eta = 0.1 at h/d0 = 2.5), where model.interface_relaxation "
+                         f"(eta = 0 at the default h/d0 = 1.8, eta = 0.1 at h/d0 = 2.5 and 3.6); model.interface_relaxation "
                          f"= 0.3 or, for small oscillations, model.density = \"normalised_summation\" "
-                         f"holds it off (docs/validation.md, \"The relaxation time\")")
+                         f"holds it off at h/d0 = 2.5 (docs/validation.md, \"The relaxation time\")")
     amplitude = res.get("amplitude", math.nan)
     fitted = isinstance(amplitude, (int, float)) and np.isfinite(amplitude)
     if fitted and abs(amplitude) > LINEAR_AMPLITUDE:
@@ -225,9 +225,11 @@ def _equilibrium_drop(run, path):
 def load_initial_drop(path, drop_config=None):
     """The equilibrium drop of a run file (its /equilibrium group) and its info, for ``initial=``.
 
-    With ``drop_config`` (a configuration's [drop] table) the drop must be the one it describes:
-    drop.nx * drop.ny particles of mass drop.mass, made at drop.spacing (where the file records
-    it), so that the new run's configuration describes the drop it runs.
+    With ``drop_config`` (a configuration's [drop] table) the drop must match it: drop.nx * drop.ny
+    particles of mass drop.mass, condensed from a lattice of drop.spacing where the file's own
+    configuration made the drop (not where it too came from another file), so that the new run's
+    drop.* settings describe the drop it runs. The equilibration settings are not compared; the
+    run file names its source (/equilibrium initial_from).
     """
     run = RunFile(path)
     try:
@@ -242,7 +244,8 @@ def load_initial_drop(path, drop_config=None):
         if not np.allclose(mass, drop_config["mass"], rtol=1e-9, atol=0.0):
             raise ValueError(f"initial: {path} holds particles of mass {mass.mean():g}, the configuration drop.mass = "
                              f"{drop_config['mass']:g}; give the drop settings of the run that made it")
-        if "spacing" in stored and not math.isclose(stored["spacing"], drop_config["spacing"], rel_tol=1e-9):
+        made_here = "initial_from" not in run.equilibrium_info
+        if made_here and "spacing" in stored and not math.isclose(stored["spacing"], drop_config["spacing"], rel_tol=1e-9):
             raise ValueError(f"initial: {path} was made at drop.spacing = {stored['spacing']:g}, the configuration "
                              f"drop.spacing = {drop_config['spacing']:g}; give the drop settings of the run that made it")
     info = dict(run.equilibrium_info)
