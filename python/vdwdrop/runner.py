@@ -176,7 +176,7 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
                          f"does this (the tensile instability); KGC with the continuity density does it with too little viscosity "
                          f"(eta = 0 at the default h/d0 = 1.8, eta = 0.1 at h/d0 = 2.5 and 3.6); model.interface_relaxation "
                          f"= 0.3 or, for small oscillations, model.density = \"normalised_summation\" "
-                         f"holds it off at h/d0 = 2.5 (docs/validation.md, \"The relaxation time\")")
+                         f"holds it off at h/d0 = 2.5 and 3.6 (docs/validation.md, \"The relaxation time\")")
     amplitude = res.get("amplitude", math.nan)
     fitted = isinstance(amplitude, (int, float)) and np.isfinite(amplitude)
     if fitted and abs(amplitude) > LINEAR_AMPLITUDE:
