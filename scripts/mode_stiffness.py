@@ -1,6 +1,6 @@
 """The l = 2 mode's static stiffness of an equilibrium drop, against its Laplace sigma and its frequency.
 
-The experiment's shear x' = x/(1+e), y' = (1+e) y (Drop.deform) is the l = 2 mode's shape in 2D. Sheared
+The experiment's shear x' = x/(1+e), y' = (1+e) y (Drop.deform; shear_density.sheared here) is the l = 2 mode's shape in 2D. Sheared
 by +-e from rest, the drop's generalised force along it is Q(e) = sum_i m_i a_i . dx_i/de with
 dx_i/de = (-x_i, y_i) about the centre of mass, and its inertia M = sum_i m_i |dx_i/de|^2; the mode's
 static frequency is omega_s^2 = -(dQ/de) / M (central difference), and sigma_s = omega_s^2 rho R^3 / 6
@@ -26,6 +26,7 @@ import numpy as np
 import vdwdrop
 from vdwdrop import config
 from vdwdrop.io import RunFile
+from shear_density import sheared
 
 
 def main():
@@ -57,16 +58,15 @@ def main():
         return np.minimum(1.0, np.linalg.norm(a_coh, axis=1) / kw["interface_acceleration"])
 
     def force(e, rho, T=T0):
-        x = c + r0 * np.array([1 / (1 + e), 1 + e])
+        x = sheared(x0, c, (1 + e) ** 2)
         acc = np.asarray(vdwdrop.Integrator(vdwdrop.Drop(x, mass=m, temperature=T, density=rho), **kw).derivatives()[0])
         return float((m[:, None] * acc * direction).sum())
 
     R, rho_in = float(a["radius"]), float(a["interior_density"])
     e = args.strain
-    sheared = [c + r0 * np.array([1 / (1 + s), 1 + s]) for s in (e, -e)]
     # the densities' linear response to the shear: the summed density's, and the scheme's continuity
     # rate under the shear's velocity field dx/de (no relaxation)
-    s_rho = (summed(sheared[0]) - summed(sheared[1])) / (2 * e)
+    s_rho = (summed(sheared(x0, c, (1 + e) ** 2)) - summed(sheared(x0, c, (1 - e) ** 2))) / (2 * e)
     still = vdwdrop.Integrator(vdwdrop.Drop(x0, velocities=direction, mass=m, temperature=T0, density=rho0),
                                **{**kw, "interface_relaxation": 0.0})
     c_rho = np.asarray(still.derivatives()[1])

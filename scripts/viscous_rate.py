@@ -45,12 +45,10 @@ def main():
     kwargs = config.integrator_kwargs(run.config)
     frames, m = run.frames, np.asarray(run.equilibrium["mass"])
 
-    def viscous_acceleration(k, u):
-        def acc(extra):
-            drop = vdwdrop.Drop(frames["positions"][k], velocities=u, temperature=frames["temperature"][k],
-                                mass=m, density=frames["density"][k])
-            return np.asarray(vdwdrop.Integrator(drop, **{**kwargs, **extra}).derivatives()[0])
-        return acc({}) - acc({"eta": 0.0, "zeta": 0.0})
+    def acceleration(k, u, **extra):
+        drop = vdwdrop.Drop(frames["positions"][k], velocities=u, temperature=frames["temperature"][k],
+                            mass=m, density=frames["density"][k])
+        return np.asarray(vdwdrop.Integrator(drop, **{**kwargs, **extra}).derivatives()[0])
 
     print(f"run: eta = {kwargs['eta']:g}, zeta = {kwargs['zeta']:g}")
     print("| t | K | K_mode | gamma_on | gamma_self |\n|---|---|---|---|---|")
@@ -65,8 +63,10 @@ def main():
         u_mode = strain_fit(x, w, m)
         K = 0.5 * float((m[:, None] * w**2).sum())
         K_mode = 0.5 * float((m[:, None] * u_mode**2).sum())
-        on = -float((m[:, None] * u_mode * viscous_acceleration(k, u)).sum())
-        own = -float((m[:, None] * u_mode * viscous_acceleration(k, u_mode)).sum())
+        # the inviscid terms do not depend on the velocities: one evaluation serves both flows
+        inviscid = acceleration(k, u, eta=0.0, zeta=0.0)
+        on = -float((m[:, None] * u_mode * (acceleration(k, u) - inviscid)).sum())
+        own = -float((m[:, None] * u_mode * (acceleration(k, u_mode) - inviscid)).sum())
         on_sum, self_sum, Km_sum = on_sum + on, self_sum + own, Km_sum + K_mode
         background.append(K - K_mode)
         print(f"| {t:.0f} | {K:.4f} | {K_mode:.4f} | {on / (4 * K_mode):.6f} | {own / (4 * K_mode):.6f} |")
