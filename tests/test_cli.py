@@ -232,6 +232,8 @@ def test_summary_gives_the_temperatures_and_says_when_kgc_warms_the_drop():
     relaxed.config["model"]["interface_relaxation"] = 1.0
     assert "grows beneath the surface" not in summary_text(res, relaxed)
     assert "kgc=True interface_relaxation=1 lambda0=4.0" in summary_text(res, relaxed)
+    relaxed.config["model"]["relaxation_cap"] = True
+    assert "kgc=True interface_relaxation=1 (capped) lambda0=4.0" in summary_text(res, relaxed)
 
 
 def test_summary_says_when_the_corrected_schemes_gain_matters_to_the_damping():

@@ -17,7 +17,7 @@ def test_defaults_are_the_paper_case():
     # chosen by measurement, docs/validation.md: the paper's KGC, the drop condensed with it, and the
     # interface relaxation of the free run's continuity density
     assert cfg["model"]["kgc"] is True and cfg["equilibrate"]["kgc"] is True
-    assert cfg["model"]["interface_relaxation"] == 1.0
+    assert cfg["model"]["interface_relaxation"] == 0.3 and cfg["model"]["relaxation_cap"] is True
     assert (cfg["model"]["density"], cfg["model"]["work"], cfg["equilibrate"]["density"]) == (
         "continuity", "own", "normalised_summation")
     assert config.validate_config(cfg) == cfg
@@ -148,7 +148,7 @@ def test_kgc_form_shapes_the_equilibrium_key_only_when_the_drop_condenses_with_k
     assert equilibrium_key(held) != equilibrium_key(held_mean)
 
 
-def test_a_checkpoint_from_before_kgc_form_or_interface_relaxation_resumes_as_it_ran():
+def test_a_checkpoint_from_before_kgc_form_interface_relaxation_or_its_cap_resumes_as_it_ran():
     from vdwdrop.runner import checkpoint_config
 
     old = {"model": {"kgc": True}}
@@ -159,3 +159,7 @@ def test_a_checkpoint_from_before_kgc_form_or_interface_relaxation_resumes_as_it
     assert config.validate_config(checkpoint_config(old))["model"]["interface_relaxation"] == 0.0
     relaxed = {"model": {"kgc": True, "interface_relaxation": 2.0}}
     assert checkpoint_config(relaxed)["model"]["interface_relaxation"] == 2.0
+    # and one from before the relaxation's cap ran it uncapped
+    assert config.validate_config(checkpoint_config(relaxed))["model"]["relaxation_cap"] is False
+    capped = {"model": {"kgc": True, "interface_relaxation": 0.3, "relaxation_cap": True}}
+    assert checkpoint_config(capped)["model"]["relaxation_cap"] is True

@@ -172,6 +172,33 @@ def test_interface_relaxation_moves_the_interface_density_to_the_positions_and_l
     assert np.abs(extra[centre]).max() < 1e-10 * np.abs(gap[edge]).max()
 
 
+def test_capped_relaxation_makes_no_new_density_maximum_and_keeps_a_summed_drop():
+    # A 24 x 24 lattice at the uniform density m / d0^2, sheared to aspect ratio 4 as the experiment
+    # shears: every area is kept, but the kernel sums of the sheared arrangement rise above the
+    # uniform density. The normalised sum pulls those particles' density up; with the cap the
+    # target is min(rho^N_i, max_j rho_j), here the uniform density: the capped relaxation only
+    # lowers, and where rho^N is below the density it is the plain one.
+    d = vdwdrop.Drop.lattice(24, 24, spacing=0.75, temperature=0.2)
+    d.density[:] = 1 / 0.75**2
+    d.deform(4.0)
+    plain, gap, _ = _relaxation_rates(d, 0.3, kgc=True, relaxation_cap=False)
+    capped, _, _ = _relaxation_rates(d, 0.3, kgc=True, relaxation_cap=True)
+    raised = gap > 0
+    assert raised.sum() > 50 and plain[raised].max() > 0.1
+    assert capped.max() < 1e-10
+    np.testing.assert_allclose(capped[~raised], plain[~raised], rtol=1e-12, atol=1e-14)
+    # A drop whose density is its positions' normalised sum: rho^N_i = rho_i <= max_j rho_j, so
+    # the cap leaves the relaxation, zero there, as it is.
+    summed = vdwdrop.Drop.lattice(24, 24, spacing=0.75, temperature=0.2)
+    vdwdrop.Integrator(summed, density="normalised_summation")
+    summed.deform(4.0)
+    vdwdrop.Integrator(summed, density="normalised_summation")
+    plain, gap, _ = _relaxation_rates(summed, 0.3, kgc=True, relaxation_cap=False)
+    capped, _, _ = _relaxation_rates(summed, 0.3, kgc=True, relaxation_cap=True)
+    assert np.abs(gap).max() < 1e-12
+    assert np.array_equal(capped, plain)
+
+
 def test_interface_relaxation_removes_the_initial_density_memory_and_conserves():
     # The same lattice started from its (unset) normalised sum and from the uniform m / d0^2 and
     # condensed under the thermostat: the continuity density alone keeps the start's difference in

@@ -89,10 +89,13 @@ def reference(d, p, kernel, cohesive_kernel):
     acoh = 2 * p["alpha"] * np.einsum("j,ija->ia", m, gh)
     acc = acc + acoh
     if p["interface_relaxation"] > 0 and p["density"] == "continuity":
-        # drho_i/dt += w_i (rho^N_i - rho_i) / tau, w_i = min(1, |a^coh_i| / a_full)
+        # drho_i/dt += w_i (rho^T_i - rho_i) / tau, w_i = min(1, |a^coh_i| / a_full), rho^T = rho^N
+        # or, capped, min(rho^N_i, max_j rho_j) over j = i and i's neighbours within 2h
         W = kernel.w(r.ravel()).reshape(r.shape)
         raw = W @ m
         target = raw / (W @ (m / raw))
+        if p["relaxation_cap"]:
+            target = np.minimum(target, np.where(W > 0, rho[None, :], -np.inf).max(axis=1))
         w = np.minimum(1.0, np.linalg.norm(acoh, axis=1) / p["interface_acceleration"])
         drho = drho + w * (target - rho) / p["interface_relaxation"]
     dT = (work + heat) / (0.5 * p["xi"] * p["k"])
@@ -105,6 +108,7 @@ def reference(d, p, kernel, cohesive_kernel):
         (13, 11, {"kgc": True}, True),  # 143 particles: the last lane chunk is partial
         (13, 11, {"kgc": True, "kgc_form": "mean"}, True),
         (13, 11, {"kgc": True, "interface_relaxation": 0.5, "interface_acceleration": 0.3}, True),
+        (12, 11, {"kgc": True, "interface_relaxation": 0.5, "interface_acceleration": 0.3, "relaxation_cap": False}, False),
         (9, 7, {}, False),
         (10, 10, {"kernel": "cubic", "kgc": True, "work": "symmetric"}, False),
         (10, 10, {"kernel": "cubic", "kgc": True, "kgc_form": "mean", "work": "symmetric"}, False),

@@ -56,6 +56,7 @@ py::dict parameters_dict(const Parameters& p)
     d["delta_sound_speed"] = p.delta_sound_speed;
     d["interface_relaxation"] = p.interface_relaxation;
     d["interface_acceleration"] = p.interface_acceleration;
+    d["relaxation_cap"] = p.relaxation_cap;
     d["thermostat"] = p.thermostat_on ? py::object(py::float_(p.thermostat)) : py::object(py::none());
     d["damping"] = p.damping;
     d["scheme"] = p.scheme;
@@ -118,11 +119,13 @@ shepard_none, shepard_full : Shepard blend by the kernel's volume sum s_i: none 
     s_i <= shepard_none, full for s_i >= shepard_full (both 0: filter everywhere)
 delta, delta_sound_speed : δ-SPH density diffusion δ h c0 (δ = 0: off; c0 = 12; continuity only)
 interface_relaxation : relaxation time τ >= dt, or 0 (off; a summed density has none): dρ_i/dt gains
-    w_i (ρ^N_i − ρ_i)/τ, ρ^N the normalised summation density of the positions,
-    w_i = min(1, |a^coh_i| / interface_acceleration) with a^coh_i the cohesive acceleration
-    (zero in the bulk, inwards within 2H of the surface) (1; with KGC and the continuity density
-    it stops a motion that otherwise grows beneath the surface: docs/validation.md)
+    w_i (ρ^T_i − ρ_i)/τ, ρ^T the normalised summation density of the positions ρ^N (capped:
+    relaxation_cap), w_i = min(1, |a^coh_i| / interface_acceleration) with a^coh_i the cohesive
+    acceleration (zero in the bulk, inwards within 2H of the surface) (0.3; with KGC and the
+    continuity density it stops a motion that otherwise grows beneath the surface: docs/validation.md)
 interface_acceleration : |a^coh| > 0 at which that weight reaches 1 (0.04)
+relaxation_cap : cap that target at the densest continuity density within 2h of i, self
+    included, ρ^T_i = min(ρ^N_i, max_j ρ_j): the relaxation makes no new density maximum (True)
 thermostat : None or a temperature > 0 held after every step (equilibration)
 damping : velocity damping rate >= 0, u ← u exp(−damping dt) each step (equilibration)
 scheme : "leapfrog" (kick-drift-kick) or "predictor_corrector" (Heun, two evaluations a step)
@@ -148,7 +151,7 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
                          Real heat_regulariser, Real kgc_none, Real kgc_full, Real skin, int cohesive_every, std::optional<Real> short_skin,
                          const std::string& density, const std::string& work, Real shepard_none, Real shepard_full, Real delta, Real delta_sound_speed,
                          bool kgc_cohesive, const std::string& kgc_form, Real interface_relaxation,
-                         Real interface_acceleration) {
+                         Real interface_acceleration, bool relaxation_cap) {
                  Parameters p;
                  p.dt = dt;
                  p.kernel = kernel;
@@ -183,6 +186,7 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
                  p.kgc_form = kgc_form;
                  p.interface_relaxation = interface_relaxation;
                  p.interface_acceleration = interface_acceleration;
+                 p.relaxation_cap = relaxation_cap;
                  return new Integrator(drop, p);
              }),
              // Every default is Parameters' own (one table: config.py reads them from default_parameters()).
@@ -197,7 +201,8 @@ cohesive_every : int >= 1, multiple time stepping (1, exact): the cohesive force
              "delta"_a = defaults.delta, "delta_sound_speed"_a = defaults.delta_sound_speed,
              "kgc_cohesive"_a = defaults.kgc_cohesive, "kgc_form"_a = defaults.kgc_form,
              "interface_relaxation"_a = defaults.interface_relaxation,
-             "interface_acceleration"_a = defaults.interface_acceleration, py::keep_alive<1, 2>())
+             "interface_acceleration"_a = defaults.interface_acceleration,
+             "relaxation_cap"_a = defaults.relaxation_cap, py::keep_alive<1, 2>())
         .def("run", &Integrator::run, "steps"_a, py::call_guard<py::gil_scoped_release>(), R"pbdoc(
 Advance ``steps`` steps (releases the GIL). On a numerical failure raises NumericalError naming
 the step, the particle and the quantity; the drop is left at the last good step.

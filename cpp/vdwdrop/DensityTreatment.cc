@@ -34,11 +34,11 @@ void Integrator::shepard_filter()
     }
 }
 
-void Integrator::summed_density(VectorX& raw, std::vector<Real>& volume, VectorX* normalised)
+void Integrator::summed_density(VectorX& raw, std::vector<Real>& volume, VectorX* normalised, const VectorX* cap)
 {
     // raw_i = sum_j m_j W_ij (self included) and V_i = m_i / raw_i; normalised: raw_i / s_i with
     // s_i = sum_j V_j W_ij over those sums, the kernel's volume sum (1 with full support;
-    // physics.md section 4).
+    // physics.md section 4); with cap, min(that, max_j cap_j) over i and its j with W_ij > 0.
     const Index n = m_drop.size();
     const VectorX& m = m_drop.mass();
     const Real w0 = m_kernel.w(0);
@@ -56,8 +56,21 @@ void Integrator::summed_density(VectorX& raw, std::vector<Real>& volume, VectorX
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         Real s = volume[static_cast<std::size_t>(i)] * w0;
-        for (std::size_t q = short_first(i), e = short_end(i); q < e; q += kLanes) s += volume[static_cast<std::size_t>(m_short_j[q])] * m_short_w[q];
-        (*normalised)[i] = raw[i] / s;
+        if (!cap) {
+            for (std::size_t q = short_first(i), e = short_end(i); q < e; q += kLanes)
+                s += volume[static_cast<std::size_t>(m_short_j[q])] * m_short_w[q];
+            (*normalised)[i] = raw[i] / s;
+            continue;
+        }
+        Real densest = (*cap)[i];
+        for (std::size_t q = short_first(i), e = short_end(i); q < e; q += kLanes) {
+            const Index j = m_short_j[q];
+            const Real w = m_short_w[q];
+            s += volume[static_cast<std::size_t>(j)] * w;
+            const Real c = (*cap)[j];
+            densest = (w > 0 && c > densest) ? c : densest;
+        }
+        (*normalised)[i] = std::min(raw[i] / s, densest);
     }
 }
 
@@ -71,11 +84,12 @@ void Integrator::sum_density(bool normalised)
 
 void Integrator::add_interface_relaxation()
 {
-    // drho_i/dt += w_i (rho^N_i - rho_i) / tau with w_i = min(1, |a^coh_i| / a_full): the
-    // interface's continuity density relaxes to the normalised sum of its positions (physics.md
-    // section 4). The pair data are those of this evaluation's positions.
-    summed_density(m_raw_density, m_relax_volume, &m_relax_target);
+    // drho_i/dt += w_i (rho^T_i - rho_i) / tau with w_i = min(1, |a^coh_i| / a_full): the
+    // interface's continuity density relaxes to the normalised sum of its positions, rho^T = rho^N,
+    // or with the cap rho^T = min(rho^N_i, max_j rho_j), j over i and its neighbours within 2h
+    // (physics.md section 4). The pair data are those of this evaluation's positions.
     const VectorX& rho = m_drop.density();
+    summed_density(m_raw_density, m_relax_volume, &m_relax_target, m_p.relaxation_cap ? &rho : nullptr);
     const Real inv_tau = 1 / m_p.interface_relaxation, inv_a = 1 / m_p.interface_acceleration;
     const Index n = m_drop.size();
 #pragma omp parallel for schedule(static)

@@ -209,8 +209,9 @@ private:
     //! the kernel's volume sum over those densities).
     void sum_density(bool normalised);
     //! raw_i = sum_j m_j W_ij and V_i = m_i / raw_i from the pair data, and where asked their
-    //! normalised density raw_i / sum_j V_j W_ij.
-    void summed_density(VectorX& raw, std::vector<Real>& volume, VectorX* normalised);
+    //! normalised density raw_i / sum_j V_j W_ij, capped where asked at max_j cap_j over i and its
+    //! neighbours with W_ij > 0.
+    void summed_density(VectorX& raw, std::vector<Real>& volume, VectorX* normalised, const VectorX* cap = nullptr);
     //! The interface relaxation's term of drho/dt (Parameters::interface_relaxation), after the
     //! force pass.
     void add_interface_relaxation();

@@ -64,8 +64,13 @@ struct Parameters {
     //! acceleration, which vanishes in the bulk by symmetry and points inwards within 2H of the
     //! surface. The interface's density then follows its positions; the bulk keeps the continuity
     //! equation (physics.md section 4).
-    Real interface_relaxation = 1.0;
+    Real interface_relaxation = 0.3;
     Real interface_acceleration = 0.04; //!< |a^coh| at which the interface weight reaches 1
+    //! Cap the relaxation's target at the densest continuity density around i, self included:
+    //! target min(rho^N_i, max_j rho_j) over j within 2h. A sheared arrangement's kernel sums rise
+    //! though its areas do not; the cap keeps the relaxation from making a new density maximum,
+    //! and it leaves a drop whose density is its positions' normalised sum as it is.
+    bool relaxation_cap = true;
     //! Pairing of the thermal energy's work term with the pair force: "own" (particle i's stress
     //! only, the first law with the continuity rate; a particle's pressure work then scales with
     //! its own pressure, so it cannot cool below zero on its neighbours' account) or "symmetric"

@@ -84,6 +84,9 @@ def equilibrium_key(cfg) -> str:
     if not model.get("interface_relaxation"):
         model.pop("interface_relaxation", None)  # likewise, and its weight's scale with it
         model.pop("interface_acceleration", None)
+        model.pop("relaxation_cap", None)
+    if model.get("relaxation_cap") is False:
+        model.pop("relaxation_cap", None)  # the option's absence: keys of drops cached before it stay valid
     if not eq["kgc"]:
         model.pop("kgc_form", None)  # no part in a drop condensed without KGC: such keys stay as they were
     blob = json.dumps({"model": model, "drop": cfg["drop"], "equilibrate": eq, "version": __version__},

@@ -147,7 +147,8 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
         m = run.config.get("model", {})
         kgc = f"{m.get('kgc')}{' (' + m['kgc_form'] + ')' if m.get('kgc') and 'kgc_form' in m else ''}" \
               f"{' kgc_cohesive=True' if m.get('kgc_cohesive') else ''}"
-        kgc += f" interface_relaxation={m['interface_relaxation']:g}" if _relaxes_interface(m) else ""
+        kgc += (f" interface_relaxation={m['interface_relaxation']:g}{' (capped)' if m.get('relaxation_cap') else ''}"
+                if _relaxes_interface(m) else "")
         lines.append(f"case: kernel={m.get('kernel')} kgc={kgc} lambda0={ex.get('aspect_ratio')} eta={m.get('eta')} "
                      f"N={run.equilibrium['positions'].shape[0] if run.equilibrium else '?'} t_end={ex.get('t_end')}")
     lines += [
@@ -174,9 +175,10 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
             lines.append(f"note: {clustering:.1%} of the particles have paired up by the end of the free run: the particle "
                          f"arrangement has collapsed locally and the figures above are not the liquid's. The cubic spline "
                          f"does this (the tensile instability); KGC with the continuity density does it with too little viscosity "
-                         f"(eta = 0 at the default h/d0 = 1.8, eta = 0.1 at h/d0 = 2.5 and 3.6); model.interface_relaxation "
-                         f"= 0.3 or, for small oscillations, model.density = \"normalised_summation\" "
-                         f"holds it off at h/d0 = 2.5 and 3.6 (docs/validation.md, \"The relaxation time\")")
+                         f"for its interface relaxation (model.interface_relaxation = 1: eta = 0 at the default h/d0 = 1.8, "
+                         f"eta = 0.1 at h/d0 = 2.5 and 3.6, where the default 0.3 holds it off over t = 400); a faster relaxation "
+                         f"(0.1) held it off without viscosity at h/d0 = 1.8, and for small oscillations model.density = "
+                         f"\"normalised_summation\" at h/d0 = 2.5 (docs/validation.md, \"The relaxation time\")")
     amplitude = res.get("amplitude", math.nan)
     fitted = isinstance(amplitude, (int, float)) and np.isfinite(amplitude)
     if fitted and abs(amplitude) > LINEAR_AMPLITUDE:
@@ -255,13 +257,16 @@ def load_initial_drop(path, drop_config=None):
 
 def checkpoint_config(config: dict) -> dict:
     """A checkpoint's configuration as it ran: one written before model.kgc_form existed ran KGC in
-    the mean form, and one written before model.interface_relaxation existed ran without it, so a
-    resumed run keeps them (and its bits)."""
+    the mean form, one written before model.interface_relaxation existed ran without it, and one
+    written before model.relaxation_cap existed ran its relaxation uncapped, so a resumed run keeps
+    them (and its bits)."""
     model = config.get("model", {})
     if model.get("kgc") and "kgc_form" not in model:
         model = dict(model, kgc_form="mean")
     if model and "interface_relaxation" not in model:
         model = dict(model, interface_relaxation=0.0)
+    if model and "relaxation_cap" not in model:
+        model = dict(model, relaxation_cap=False)
     return dict(config, model=model) if model else config
 
 
