@@ -206,12 +206,12 @@ void write_run(const Options& o, Drop drop, Real density)
                   "{\"model\": {\"kernel\": \"%s\", \"h\": %.17g, \"H\": %.17g, \"alpha\": %.17g, \"beta\": %.17g, "
                   "\"k\": %.17g, \"xi\": %.17g, \"kappa\": %.17g, \"eta\": %.17g, \"zeta\": %.17g, \"kgc\": %s, "
                   "\"density\": \"%s\", \"work\": \"%s\", \"shepard_every\": %d, \"delta\": %.17g, "
-                  "\"interface_relaxation\": %.17g, \"interface_acceleration\": %.17g, \"dt\": %.17g}, "
+                  "\"interface_relaxation\": %.17g, \"interface_acceleration\": %.17g, \"relaxation_cap\": %s, \"dt\": %.17g}, "
                   "\"drop\": {\"particles\": %lld}, "
                   "\"experiment\": {\"aspect_ratio\": %.17g, \"t_end\": %.17g, \"sample_every\": %lld}}",
                   p.kernel.c_str(), p.h, p.H, p.alpha, p.beta, p.k, p.xi, p.kappa, p.eta, p.zeta, p.kgc ? "true" : "false",
                   p.density.c_str(), p.work.c_str(), p.shepard_every, p.delta, p.interface_relaxation,
-                  p.interface_acceleration, p.dt,
+                  p.interface_acceleration, p.relaxation_cap ? "true" : "false", p.dt,
                   (long long)n, o.aspect_ratio, double(o.steps) * p.dt, (long long)o.sample_every);
     char toml[2048];
     std::snprintf(toml, sizeof toml,

@@ -1,4 +1,4 @@
-"""Where the interface relaxation's cap binds over a run (docs/validation.md, "The relaxation's cap").
+"""Where the interface relaxation's cap binds over a run (docs/validation.md, "The relaxation time").
 
 The relaxation's target is rho^T_i = min(rho^N_i, max_j rho_j), rho^N the normalised summation
 density of the positions and the maximum over i and its neighbours with W_ij > 0 (physics.md

@@ -45,6 +45,8 @@ def test_bench_run_file_opens_with_info_and_analyze(tmp_path, capsys):
                     "--output", str(h5), "--frame-every", "500"], capture_output=True, text=True, check=True)
     run = io.RunFile(h5)
     assert run.attrs["writer"] == "c++" and run.attrs["status"] == "completed"
+    # the file records the scheme the bench ran: the default relaxation, capped
+    assert (run.config["model"]["interface_relaxation"], run.config["model"]["relaxation_cap"]) == (0.3, True)
     assert set(run.timeseries) == set(io.TIMESERIES)
     assert run.n_frames == 5 and run.frames["positions"].shape == (5, 400, 2)
     assert run.timeseries["aspect_ratio_fixed"][0] == pytest.approx(4.0, rel=0.03)

@@ -268,10 +268,10 @@ def test_integrator_and_configuration_run_one_scheme():
     p = vdwdrop.Integrator(vdwdrop.Drop.lattice(3, 3)).parameters
     model = config.default_config()["model"]
     shared = set(p) & set(model)
-    assert {"kgc", "density", "work", "shepard_every", "delta", "interface_relaxation", "dt", "eta", "h", "H"} <= shared
+    assert {"kgc", "density", "work", "shepard_every", "delta", "interface_relaxation", "relaxation_cap", "dt", "eta", "h", "H"} <= shared
     assert {k: p[k] for k in shared} == {k: model[k] for k in shared}
-    assert (p["kgc"], p["density"], p["work"], p["shepard_every"], p["interface_relaxation"]) == (
-        True, "continuity", "own", 0, 1.0)
+    assert (p["kgc"], p["density"], p["work"], p["shepard_every"], p["interface_relaxation"], p["relaxation_cap"]) == (
+        True, "continuity", "own", 0, 0.3, True)
 
 
 def test_method_of_planes_equals_virial_pressure_in_a_uniform_lattice():

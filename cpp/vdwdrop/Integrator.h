@@ -318,7 +318,7 @@ private:
         return m_force_record_storage.data() + (64 - address % 64) % 64 / sizeof(Real);
     }
     VectorX m_raw_density; //!< plain sums of the normalised summation density (scratch)
-    VectorX m_relax_target;            //!< rho^N of the interface relaxation (scratch)
+    VectorX m_relax_target;            //!< rho^T of the interface relaxation (scratch)
     std::vector<Real> m_relax_volume;  //!< its m_i / raw_i (scratch)
     Derivatives m_d;
     RowMatrixX2 m_half_u; //!< leapfrog half-step fields

@@ -58,9 +58,9 @@ struct Parameters {
     Real delta = 0.0;
     Real delta_sound_speed = 12.0; //!< c0 of the density diffusion
     //! Interface relaxation of the continuity density (a summed density, the positions' own, has
-    //! none): drho_i/dt gains w_i (rho^N_i - rho_i) / tau with
-    //! tau = interface_relaxation (0 = off), rho^N the normalised summation density of the
-    //! positions and w_i = min(1, |a^coh_i| / interface_acceleration), a^coh_i the cohesive
+    //! none): drho_i/dt gains w_i (rho^T_i - rho_i) / tau with
+    //! tau = interface_relaxation (0 = off), rho^T the normalised summation density of the
+    //! positions rho^N (capped: relaxation_cap) and w_i = min(1, |a^coh_i| / interface_acceleration), a^coh_i the cohesive
     //! acceleration, which vanishes in the bulk by symmetry and points inwards within 2H of the
     //! surface. The interface's density then follows its positions; the bulk keeps the continuity
     //! equation (physics.md section 4).

@@ -228,8 +228,8 @@ def reproduce(outdir, quick=False, workers=None, log=print) -> str:
              "The default scheme (docs/validation.md): the equilibrium drop condensed with the normalised "
              "summation density, the free run with the continuity density, the work term paired with each "
              "particle's own stress, kernel gradient correction as configured (`model.kgc`, on by default, the drop "
-             "condensed with it) and the free run's interface density relaxed to the positions' "
-             "(`model.interface_relaxation`).", "",
+             "condensed with it) and the free run's interface density relaxed to the positions', capped at the "
+             "densest density nearby (`model.interface_relaxation`, `model.relaxation_cap`).", "",
              "## Surface tension (Laplace fit over drop sizes)", "",
              "p_in is the mechanical (pair-virial) pressure of the interior (r < R/2), "
              "P = Σ(m u⊗u + ½Σ_j x_ij⊗F_ij)/A; the vdW EOS at the SPH density is shown for comparison (it misses "

@@ -120,11 +120,12 @@ LINEAR_AMPLITUDE = 0.25
 RIGID_H_OVER_D0 = 3.6
 # Fraction of the particles paired up at the end of the free run (analysis.clustering_index: nearest
 # neighbour within half the mean spacing) above which the summary says so: 0 in a liquid drop, 0.04
-# for the default scheme at eta = 0.1 and h/d0 = 2.5, 0.21 at h/d0 = 3.6 (docs/validation.md, "Without
-# viscosity, and at eta = 0.1").
+# with tau = 1 at eta = 0.1 and h/d0 = 2.5, 0.21 at h/d0 = 3.6 (docs/validation.md, "Without
+# viscosity, and at eta = 0.1"; the default tau = 0.3 pairs none there: "The relaxation time").
 CLUSTERING_NOTE = 0.01
 # The default (KGC) scheme's small-amplitude damping falls short of the exact normal mode's by about
-# this rate at N >= 2500 (0.00014-0.00025; its numerical gain without viscosity is 0.0001 at N = 2500;
+# this rate at N >= 2500 (0.00014-0.00025 with tau = 1, 0.00026-0.00027 at the default tau = 0.3 with
+# the cap at N = 2500; its numerical gain without viscosity is 0.0001 at N = 2500;
 # docs/validation.md, "Without viscosity, and at eta = 0.1"). The summary says so where it is a tenth
 # of the exact mode's damping or more.
 KGC_DAMPING_DEFICIT = 2e-4
@@ -176,7 +177,8 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
                          f"arrangement has collapsed locally and the figures above are not the liquid's. The cubic spline "
                          f"does this (the tensile instability); KGC with the continuity density does it with too little viscosity "
                          f"for its interface relaxation (model.interface_relaxation = 1: eta = 0 at the default h/d0 = 1.8, "
-                         f"eta = 0.1 at h/d0 = 2.5 and 3.6, where the default 0.3 holds it off over t = 400); a faster relaxation "
+                         f"eta = 0.1 at h/d0 = 2.5 and 3.6; the default 0.3 held it off at all three over t = 400, at 3.6 without "
+                         f"model.relaxation_cap); a faster relaxation "
                          f"(0.1) held it off without viscosity at h/d0 = 1.8, and for small oscillations model.density = "
                          f"\"normalised_summation\" at h/d0 = 2.5 (docs/validation.md, \"The relaxation time\")")
     amplitude = res.get("amplitude", math.nan)
