@@ -19,23 +19,18 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 import vdwdrop
-from shear_density import sheared
+from shear_density import normalised_sum, sheared
 
 
 def cap_excess(x, m, rho, kernel):
     """rho^N_i - max_j rho_j (positive where the cap binds) and rho^N_i - rho_i."""
+    normalised = normalised_sum(x, m, kernel)
     pairs = cKDTree(x).query_pairs(kernel.support, output_type="ndarray")
     i = np.concatenate([pairs[:, 0], pairs[:, 1]])
     j = np.concatenate([pairs[:, 1], pairs[:, 0]])
-    w = kernel.w(np.linalg.norm(x[i] - x[j], axis=1))
-    keep = w > 0
-    i, j, w = i[keep], j[keep], w[keep]
-    n, w0 = len(x), kernel.w(0.0)
-    raw = m * w0 + np.bincount(i, m[j] * w, n)
-    V = m / raw
-    normalised = raw / (V * w0 + np.bincount(i, V[j] * w, n))
+    near = kernel.w(np.linalg.norm(x[i] - x[j], axis=1)) > 0
     densest = rho.copy()
-    np.maximum.at(densest, i, rho[j])
+    np.maximum.at(densest, i[near], rho[j[near]])
     return normalised - densest, normalised - rho
 
 
