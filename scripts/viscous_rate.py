@@ -28,12 +28,21 @@ from vdwdrop import config
 from vdwdrop.io import RunFile
 
 
-def strain_fit(x, w, m):
-    """The mass-weighted best fit of w by c1 (x, -y) + c2 (y, x): the symmetric traceless strain."""
+def strain_coefficients(x, w, m):
+    """(c1, c2) of the mass-weighted best fit of w by c1 (x, -y) + c2 (y, x): the symmetric traceless strain."""
     basis = (x * np.array([1.0, -1.0]), x[:, ::-1])
     A = np.array([[np.sum(m[:, None] * bi * bj) for bj in basis] for bi in basis])
-    c = np.linalg.solve(A, [np.sum(m[:, None] * bi * w) for bi in basis])
-    return c[0] * basis[0] + c[1] * basis[1]
+    return np.linalg.solve(A, [np.sum(m[:, None] * bi * w) for bi in basis])
+
+
+def strain(x, c):
+    """The strain flow c1 (x, -y) + c2 (y, x) at x."""
+    return c[0] * (x * np.array([1.0, -1.0])) + c[1] * x[:, ::-1]
+
+
+def strain_fit(x, w, m):
+    """The mass-weighted best fit of w by the strain flow."""
+    return strain(x, strain_coefficients(x, w, m))
 
 
 def main():

@@ -127,6 +127,57 @@ def test_viscous_normal_mode_tends_to_the_plane_viscous_surface():
     assert gamma_plane < 2 * nu * k * k  # 16 % below the potential-flow damping here
 
 
+def test_viscous_mode_velocity_solves_the_mode_and_dissipates_at_its_damping():
+    # The exact mode's field: divergence-free, free of tangential stress and with unit radial velocity
+    # amplitude at r = R, potential flow without viscosity, and its mean dissipation 2 eta <int e:e dA>
+    # equal to 4 gamma <K>, the energy balance of a weakly damped oscillation (an independent check of
+    # the null vector against the mode's damping).
+    sigma, rho, R, eta = 3.57, 1.894, 20.5, 0.1
+    gamma = theory.viscous_normal_mode(sigma, rho, R, eta)[0]
+    tau = math.sqrt(rho * R**3 / sigma)
+    step = 1e-5 * R
+
+    def gradient(x, phase):
+        g = np.empty((len(x), 2, 2))
+        for j in range(2):
+            d = np.zeros(2)
+            d[j] = step
+            g[:, :, j] = (theory.viscous_mode_velocity(x + d, sigma, rho, R, eta, phase=phase)
+                          - theory.viscous_mode_velocity(x - d, sigma, rho, R, eta, phase=phase)) / (2 * step)
+        return g
+
+    theta = np.linspace(0.0, 2 * math.pi, 64, endpoint=False)
+    edge = R * np.column_stack([np.cos(theta), np.sin(theta)])
+    normal, tangent = edge / R, np.column_stack([-np.sin(theta), np.cos(theta)])
+    for phase in (0.0, 1.0):
+        u = theory.viscous_mode_velocity(edge, sigma, rho, R, eta, phase=phase)
+        g = gradient(edge, phase)
+        scale = np.abs(g).max()
+        assert np.abs(g[:, 0, 0] + g[:, 1, 1]).max() < 1e-7 * scale
+        assert np.abs(np.einsum("ni,nij,nj->n", tangent, g + g.transpose(0, 2, 1), normal)).max() < 1e-7 * scale
+        ur = np.einsum("ni,ni->n", u, normal) * tau / R
+        assert np.hypot(*np.linalg.lstsq(np.column_stack([np.cos(2 * theta), np.sin(2 * theta)]), ur,
+                                         rcond=None)[0]) == pytest.approx(1.0, rel=1e-9)
+    inner = 0.3 * edge
+    assert theory.viscous_mode_velocity(inner, sigma, rho, R, 1e-7) == pytest.approx(
+        theory.viscous_mode_velocity(inner, sigma, rho, R, 0.0), rel=1e-4, abs=1e-6)
+    zr, wr = np.polynomial.legendre.leggauss(120)
+    r = 0.5 * R * (zr + 1)
+    rr, tt = np.meshgrid(r, theta, indexing="ij")
+    x = np.column_stack([(rr * np.cos(tt)).ravel(), (rr * np.sin(tt)).ravel()])
+    area = np.outer(0.5 * R * wr * r, np.full(len(theta), 2 * math.pi / len(theta))).ravel()
+    dissipation = kinetic = 0.0
+    for phase in np.linspace(0.0, 2 * math.pi, 8, endpoint=False):
+        e = gradient(x, phase)
+        e = 0.5 * (e + e.transpose(0, 2, 1))
+        u = theory.viscous_mode_velocity(x, sigma, rho, R, eta, phase=phase)
+        dissipation += 2 * eta * np.sum(area * np.einsum("nij,nij->n", e, e))
+        kinetic += 0.5 * rho * np.sum(area * np.einsum("ni,ni->n", u, u))
+    assert dissipation / (4 * kinetic) == pytest.approx(gamma, rel=2e-3)
+    with pytest.raises(ValueError, match="shape"):
+        theory.viscous_mode_velocity(np.zeros(3), sigma, rho, R, eta)
+
+
 def test_planar_surface_tension_tends_to_square_gradient_theory_near_the_critical_point():
     # Near T_c the interface is wide beside H, the attraction's gradient expansion becomes exact and
     # the mean-field profile's sigma tends to van der Waals' square-gradient integral (an independent

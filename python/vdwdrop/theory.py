@@ -25,6 +25,7 @@ __all__ = [
     "viscous_damping",
     "linear_period",
     "viscous_normal_mode",
+    "viscous_mode_velocity",
     "surface_tension_from_mode",
     "planar_surface_tension",
     "square_gradient_surface_tension",
@@ -114,19 +115,22 @@ def linear_period(sigma, rho, R, eta=0.0):
     return 2.0 * math.pi / math.sqrt(w * w - g * g)
 
 
-def _normal_mode_determinant(s, oh, mode):
-    """Determinant of the linear boundary conditions of a free viscous 2D drop (see viscous_normal_mode),
-    in units R = rho = sigma = 1 (time sqrt(rho R^3 / sigma)), nu = Oh, the stream function's
-    amplitude scaled by I_n(qR) so that nothing overflows."""
+def _normal_mode_matrix(s, oh, mode):
+    """The linear boundary conditions of a free viscous 2D drop (see viscous_normal_mode) on the
+    amplitudes (A, B, zeta), in units R = rho = sigma = 1 (time sqrt(rho R^3 / sigma)), nu = Oh, the
+    stream function's amplitude B scaled by I_n(qR) so that nothing overflows."""
     n = mode
     q = np.sqrt(s / oh)
     g = (special.ive(n - 1, q) + special.ive(n + 1, q)) / (2 * special.ive(n, q))  # I_n'(q) / I_n(q)
-    m = np.array([
+    return np.array([
         [n, 1j * n, -s],                                                        # kinematic: u_r = d zeta / dt
         [2j * n * (n - 1), -(q * q + 2 * n * n - 2 * q * g), 0],                 # no tangential stress
         [-s - 2 * oh * n * (n - 1), -2j * oh * n * (q * g - 1), -(n * n - 1)],    # normal stress = sigma kappa
     ], dtype=complex)
-    return np.linalg.det(m)
+
+
+def _normal_mode_determinant(s, oh, mode):
+    return np.linalg.det(_normal_mode_matrix(s, oh, mode))
 
 
 def viscous_normal_mode(sigma, rho, R, eta, mode=2):
@@ -167,6 +171,56 @@ def viscous_normal_mode(sigma, rho, R, eta, mode=2):
         if not np.all(np.isfinite(sol.x)) or s.imag <= 1e-9 * w0:
             raise RuntimeError(f"mode {mode} has no oscillating root at Oh = {oh:.4g} (overdamped near Oh = {oh_target:.4g})")
     return -s.real / tau, s.imag / tau
+
+
+def viscous_mode_velocity(x, sigma, rho, R, eta, mode=2, phase=0.0):
+    """The velocity field of the exact viscous n-th shape mode (viscous_normal_mode) at positions x.
+
+    x: (N, 2) positions relative to the drop's centre. In polar coordinates, with the complex
+    amplitudes (A, B) of the mode's null vector and q^2 = s / nu,
+
+        u_r = Re[(n A r^(n-1) + i n B I_n(q r) / (I_n(q R) r)) e^(i (n theta + phase))]
+        u_theta = Re[(i n A r^(n-1) - B q I_n'(q r) / I_n(q R)) e^(i (n theta + phase))]
+
+    (u = grad phi + curl(psi z), phi = A r^n, psi = B I_n(q r) / I_n(q R); r in units of R): the
+    potential strain A plus the vorticity layer B, of thickness about (2 nu / omega)^(1/2), that makes
+    the surface free of tangential stress. Normalised so that the surface's radial velocity u_r(R)
+    has amplitude 1 (in units of R / time scale sqrt(rho R^3 / sigma)); phase advances the field
+    through its cycle. Evaluated for r up to a few R beyond the surface (an interface's particles),
+    the same expressions continue the field smoothly. Raises as viscous_normal_mode does, and
+    ValueError for positions that are not (N, 2).
+    """
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 2 or x.shape[1] != 2:
+        raise ValueError(f"x must have shape (N, 2) (got {x.shape})")
+    gamma, omega = viscous_normal_mode(sigma, rho, R, eta, mode)
+    tau = math.sqrt(rho * R**3 / sigma)
+    n = mode
+    r = np.hypot(x[:, 0], x[:, 1]) / R
+    theta = np.arctan2(x[:, 1], x[:, 0])
+    wave = np.exp(1j * (n * theta + phase))
+    oh = eta / math.sqrt(rho * sigma * R)
+    if oh == 0:
+        A, B, q = 1.0 / n, 0.0, None
+        ur = n * A * r ** (n - 1)
+        ut = 1j * n * A * r ** (n - 1)
+    else:
+        s = complex(-gamma, omega) * tau
+        _, _, vh = np.linalg.svd(_normal_mode_matrix(s, oh, n))
+        A, B, zeta = np.conj(vh[-1])
+        scale = 1.0 / (n * A + 1j * n * B)  # u_r(R) = n A + i n B
+        A, B = A * scale, B * scale
+        q = np.sqrt(s / oh)
+        rs = np.maximum(r, 1e-12)
+        # I_n(q r) / I_n(q) and I_n'(q r) / I_n(q) through the exponentially scaled Bessel functions
+        growth = np.exp(q.real * (rs - 1.0))
+        i_n = special.ive(n, q * rs) / special.ive(n, q) * growth
+        di_n = 0.5 * (special.ive(n - 1, q * rs) + special.ive(n + 1, q * rs)) / special.ive(n, q) * growth
+        ur = n * A * rs ** (n - 1) + 1j * n * B * i_n / rs
+        ut = 1j * n * A * rs ** (n - 1) - B * q * di_n
+    ur, ut = np.real(ur * wave), np.real(ut * wave)
+    c, si = np.cos(theta), np.sin(theta)
+    return (R / tau) * np.column_stack([ur * c - ut * si, ur * si + ut * c])
 
 
 def surface_tension_from_mode(omega, rho, R, eta, mode=2):
