@@ -177,8 +177,7 @@ def summary_text(res: dict, run: RunFile | None = None, wall=None) -> str:
                          f"arrangement has collapsed locally and the figures above are not the liquid's. The cubic spline "
                          f"does this (the tensile instability); KGC with the continuity density does it with too little viscosity "
                          f"for its interface relaxation (model.interface_relaxation = 1: eta = 0 at the default h/d0 = 1.8, "
-                         f"eta = 0.1 at h/d0 = 2.5 and 3.6; the default 0.3 held it off at all three over t = 400, at 3.6 without "
-                         f"model.relaxation_cap); a faster relaxation "
+                         f"eta = 0.1 at h/d0 = 2.5 and 3.6; the default 0.3 held it off at all three over t = 400); a faster relaxation "
                          f"(0.1) held it off without viscosity at h/d0 = 1.8, and for small oscillations model.density = "
                          f"\"normalised_summation\" at h/d0 = 2.5 (docs/validation.md, \"The relaxation time\")")
     amplitude = res.get("amplitude", math.nan)
